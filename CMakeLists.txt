@@ -1,0 +1,30 @@
+cmake_minimum_required(VERSION 3.25)
+project(frustra VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(FRUSTRA_BUILD_TESTS "Build the test suite" ON)
+option(FRUSTRA_BUILD_BENCH "Build the benchmarks" ON)
+option(FRUSTRA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(FRUSTRA_SANITIZE)
+  # vptr: false positives inside CGAL (see shared/TOOLCHAIN.md).
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize=vptr)
+endif()
+
+include(GNUInstallDirs)
+add_subdirectory(lib)
+add_subdirectory(apps)
+if(FRUSTRA_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(FRUSTRA_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

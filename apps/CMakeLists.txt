@@ -1,0 +1,6 @@
+find_package(CLI11 CONFIG REQUIRED)
+
+add_executable(frustra-render frustra_render.cpp progress.cpp)
+target_link_libraries(frustra-render PRIVATE frustra::frustra CLI11::CLI11)
+target_compile_options(frustra-render PRIVATE -Wall -Wextra)
+install(TARGETS frustra-render RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,128 @@
+// frustra-render: load a glTF scene, trace its lights forward as exact beams,
+// render the camera's view of the deposited light, write OpenEXR (and a PNG).
+#include "frustra/camera.h"
+#include "frustra/errors.h"
+#include "frustra/gltf_loader.h"
+#include "frustra/image_io.h"
+#include "frustra/renderer.h"
+#include "frustra/tracer.h"
+#include "progress.h"
+
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <map>
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App cli{"frustra-render: exact forward light tracing of a glTF 2.0 scene.\n"
+               "Traces every light as triangular beams split exactly against the scene,\n"
+               "then renders the camera's view to OpenEXR (linear sRGB radiance)."};
+  std::string scene_path, exr_path, png_path, camera, ledger_path;
+  int width = 640, spp = 16, threads = 0;
+  double exposure = 0.0;
+  frustra::LightUnits units = frustra::LightUnits::Photometric;
+  bool quiet = false;
+  const std::map<std::string, frustra::LightUnits> unit_names{
+      {"photometric", frustra::LightUnits::Photometric},
+      {"radiometric", frustra::LightUnits::Radiometric}};
+  cli.add_option("scene", scene_path, "glTF 2.0 scene (.gltf or .glb)")->required();
+  cli.add_option("-o,--output,--outfile", exr_path, "output image (OpenEXR, float RGB)")->required();
+  cli.add_option("--png", png_path, "also write an 8-bit sRGB PNG preview here");
+  cli.add_option("-w,--width", width, "image width in pixels; height = width / aspectRatio")
+      ->check(CLI::Range(1, 65536))->capture_default_str();
+  cli.add_option("-s,--spp", spp, "camera samples per pixel (a stratified grid)")
+      ->check(CLI::Range(1, 1 << 20))->capture_default_str();
+  cli.add_option("-c,--camera", camera, "camera (glTF camera or node name); default: the first");
+  cli.add_option("--ledger-json", ledger_path, "write the light ledger as JSON here");
+  cli.add_option("-t,--threads,--nthreads", threads, "worker threads (0: all cores)")
+      ->check(CLI::Range(0, 4096))->capture_default_str();
+  cli.add_option("--exposure", exposure, "PNG exposure in stops (EXR is unaffected)")
+      ->capture_default_str();
+  cli.add_option("--light-units", units, "units of light intensities: photometric (glTF's cd, lux "
+                                         "at 683 lm/W) or radiometric (W/sr, W/m^2)")
+      ->transform(CLI::CheckedTransformer(unit_names, CLI::ignore_case))
+      ->default_str("photometric");
+  cli.add_flag("-q,--quiet", quiet, "no progress bars");
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return cli.exit(e);
+  } catch (const CLI::ParseError& e) {
+    cli.exit(e);
+    return 2;
+  }
+
+  try {
+    const auto t_load = std::chrono::steady_clock::now();
+    const frustra::Scene scene = frustra::load_gltf(scene_path, {units});
+    for (const std::string& w : scene.warnings) std::cerr << "warning: " << w << "\n";
+    const frustra::Camera& cam = scene.camera(camera);  // fail before the light pass
+    const double load_s = seconds_since(t_load);
+
+    frustra::TraceOptions trace;
+    trace.threads = threads;
+    frustra::app::ProgressBar light_bar("light pass", !quiet);
+    trace.progress = [&](double f) { light_bar.update(f); };
+    const frustra::LightTransport transport = frustra::trace_lights(scene, trace);
+    light_bar.finish();
+    for (const std::string& w : transport.stats.warnings) std::cerr << "warning: " << w << "\n";
+    if (transport.stats.specular_fragments > 0)
+      std::cerr << "warning: " << scene_path << ": mirror and glass surfaces are not traced yet; "
+                << "the light reaching them is booked as absorbed\n";
+
+    frustra::RenderOptions render;
+    render.width = width;
+    render.spp = spp;
+    render.camera = camera;
+    render.threads = threads;
+    int nx, ny;
+    frustra::sample_grid(spp, nx, ny);
+    if (nx * ny != spp)
+      std::cerr << "warning: --spp " << spp << " is rendered as a " << nx << "x" << ny << " grid ("
+                << nx * ny << " samples per pixel)\n";
+    frustra::app::ProgressBar camera_bar("camera pass", !quiet);
+    render.progress = [&](double f) { camera_bar.update(f); };
+    const auto t_cam = std::chrono::steady_clock::now();
+    const frustra::FootprintIndex index(transport.footprints, scene.triangles.size());
+    const frustra::Film film = frustra::render_camera(scene, index, render);
+    camera_bar.finish();
+    const double cam_s = seconds_since(t_cam);
+
+    frustra::write_exr(exr_path, film);
+    if (!png_path.empty()) frustra::write_png(png_path, film, exposure);
+    if (!ledger_path.empty()) frustra::write_text_file(ledger_path, transport.ledger.to_json() + "\n");
+
+    const auto& st = transport.stats;
+    std::fprintf(stderr,
+                 "frustra: %zu triangles, %llu beams split (%llu quartered), %llu fragments, "
+                 "%zu footprints; load %.2f s, light pass %.2f s, camera pass %.2f s (%dx%d, %d spp)\n",
+                 scene.triangles.size(), (unsigned long long)st.beams,
+                 (unsigned long long)st.subdivided, (unsigned long long)st.fragments,
+                 transport.footprints.size(), load_s, st.seconds, cam_s, film.width, film.height,
+                 nx * ny);
+    std::fprintf(stderr, "predicates: %llu calls, %llu decided by exact arithmetic\n",
+                 (unsigned long long)st.predicate_calls, (unsigned long long)st.filter_failures);
+    transport.ledger.print(std::cerr);
+    (void)cam;
+    return 0;
+  } catch (const frustra::SceneError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  } catch (const frustra::IoError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,53 @@
+find_package(CGAL 5.5 REQUIRED)
+find_package(glm CONFIG REQUIRED)
+find_package(OpenEXR 3 CONFIG REQUIRED)
+find_package(TinyGLTF CONFIG REQUIRED)
+find_package(TBB CONFIG REQUIRED)
+find_package(nlohmann_json CONFIG REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+
+add_library(frustra SHARED
+  src/predicates.cpp
+  src/polygon.cpp
+  src/scene.cpp
+  src/gltf_loader.cpp
+  src/bvh.cpp
+  src/lights.cpp
+  src/splitter.cpp
+  src/ledger.cpp
+  src/footprints.cpp
+  src/tracer.cpp
+  src/camera.cpp
+  src/film.cpp
+  src/image_io.cpp
+  src/renderer.cpp
+)
+add_library(frustra::frustra ALIAS frustra)
+set_target_properties(frustra PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
+target_include_directories(frustra PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(frustra PUBLIC cxx_std_20)
+target_compile_options(frustra PRIVATE -Wall -Wextra)
+# Public headers use GLM's vector types; everything else is private.
+target_link_libraries(frustra
+  PUBLIC glm::glm
+  PRIVATE CGAL::CGAL OpenEXR::OpenEXR TinyGLTF::TinyGLTF TBB::tbb PkgConfig::STB
+          nlohmann_json::nlohmann_json)
+
+install(TARGETS frustra EXPORT frustraTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/frustra DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT frustraTargets NAMESPACE frustra:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/frustra)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/frustraConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/frustraConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/frustra)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/frustraConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/frustraConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/frustraConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/frustra)

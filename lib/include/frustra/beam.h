@@ -1,0 +1,42 @@
+// The beam: a convex polygonal cone of light leaving an apex (the light itself,
+// or later a virtual source), with its light and its place in the beam tree.
+#pragma once
+
+#include "frustra/math.h"
+#include "frustra/polygon.h"
+#include "frustra/spectrum.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace frustra {
+
+enum class BeamKind { Primary, Reflected, Refracted, Escaped };
+
+struct Beam {
+  Vec3 apex;
+  // Points on the beam's edge rays, in the order that makes
+  // orient3d(apex, c[i], c[i+1], c[i+2]) Positive: the beam is the intersection
+  // of the positive sides of the planes (apex, c[i], c[i+1]). Stored once and
+  // reused, so the side planes are exact functions of stored doubles and two
+  // beams sharing a side share it bit for bit.
+  std::vector<Vec3> corners;
+  int light = 0;
+  // Radiant intensity of the light about the apex, W/sr per band, before the
+  // light's own angular falloff (see Light::falloff).
+  Spectrum intensity{0.0};
+  std::int64_t id = 0;
+  std::int64_t parent = -1;
+  int generation = 0;   // depth in the beam tree (primary = 0)
+  int subdivision = 0;  // times the beam was quartered to limit its candidates
+  BeamKind kind = BeamKind::Primary;
+
+  std::size_t sides() const { return corners.size(); }
+  PointPlane side(std::size_t i) const {
+    return {apex, corners[i], corners[(i + 1) % corners.size()]};
+  }
+  // The polygon spanned by the corners: every direction of the beam crosses it.
+  ConvexPolygon base() const { return {corners}; }
+};
+
+}  // namespace frustra

@@ -1,0 +1,56 @@
+// Bounding volume hierarchy over the scene's triangles, built once. It answers
+// the two queries of the two passes: the triangles a beam's cone may touch (light
+// pass) and the first triangle a camera ray hits (camera pass).
+#pragma once
+
+#include "frustra/math.h"
+#include "frustra/polygon.h"
+#include "frustra/triangle.h"
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace frustra {
+
+struct Ray {
+  Vec3 origin;
+  Vec3 dir;
+};
+
+struct RayHit {
+  int triangle = -1;
+  double t = 0.0;
+  bool front = true;  // the ray met the triangle's front side
+  explicit operator bool() const { return triangle >= 0; }
+};
+
+class Bvh {
+ public:
+  void build(std::span<const Triangle> triangles);
+  Bounds3 bounds() const { return nodes_.empty() ? Bounds3{} : nodes_[0].box; }
+
+  // Closest hit with t in (t_min, t_max). Watertight: a ray through an edge
+  // shared by two triangles hits exactly one of them (Woop, Benthin and Wald,
+  // "Watertight Ray/Triangle Intersection", JCGT 2013). `ignore` is a triangle
+  // to skip (the one the ray leaves from).
+  RayHit intersect(std::span<const Triangle> triangles, const Ray& ray, double t_min,
+                   double t_max, int ignore = -1) const;
+
+  // Indices of the triangles whose boxes are not wholly outside one of the
+  // half-spaces (positive sides of `planes`). Conservative: exact orient3d on
+  // box corners decides, so no triangle that touches the region is missed.
+  void query_region(std::span<const PointPlane> planes, std::vector<int>& out) const;
+
+ private:
+  struct Node {
+    Bounds3 box;
+    std::uint32_t first = 0;  // leaf: first index into order_; inner: left child
+    std::uint32_t count = 0;  // leaf: triangle count; inner: 0
+    std::uint32_t right = 0;  // inner: right child
+  };
+  std::vector<Node> nodes_;
+  std::vector<int> order_;
+};
+
+}  // namespace frustra

@@ -1,0 +1,26 @@
+// Reading and writing images. Writes are atomic: the image goes to a temporary
+// file beside the target, which is renamed over it only once complete, so a
+// failed or interrupted write never leaves a half-written file in its place.
+#pragma once
+
+#include "frustra/film.h"
+
+#include <string>
+#include <vector>
+
+namespace frustra {
+
+// OpenEXR, 32-bit float R, G, B.
+void write_exr(const std::string& path, const Film& film);
+Film read_exr(const std::string& path);
+
+// 8-bit sRGB PNG preview: radiance times 2^exposure, sRGB transfer curve.
+void write_png(const std::string& path, const Film& film, double exposure = 0.0);
+
+// A grey-scale PNG as bytes, row 0 at the top (for masks).
+std::vector<unsigned char> read_png_gray(const std::string& path, int& width, int& height);
+
+// Writes text atomically, as the images are.
+void write_text_file(const std::string& path, const std::string& text);
+
+}  // namespace frustra

@@ -1,0 +1,40 @@
+// The ledger: where every watt of every light went. The light pass books each
+// beam ending under one term, so that for each light and band
+//   emitted = deposited + escaped + absorbed + culled + truncated
+// holds to rounding. A mismatch beyond rounding is a bug, and is reported.
+#pragma once
+
+#include "frustra/spectrum.h"
+
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+namespace frustra {
+
+struct LedgerEntry {
+  std::string light;
+  Spectrum emitted{0.0};    // the light's radiant flux, W
+  Spectrum deposited{0.0};  // reached the scattering side of a diffuse surface
+  Spectrum escaped{0.0};    // left the scene without meeting anything
+  Spectrum absorbed{0.0};   // back faces of one-sided surfaces; specular surfaces not yet traced
+  Spectrum culled{0.0};     // beams below the flux threshold
+  Spectrum truncated{0.0};  // beams stopped by the depth cap
+
+  Spectrum accounted() const { return deposited + escaped + absorbed + culled + truncated; }
+  // |emitted - accounted| / emitted, summed over bands (0 when nothing is emitted).
+  double rel_imbalance() const;
+  LedgerEntry& operator+=(const LedgerEntry& o);
+};
+
+struct Ledger {
+  std::vector<LedgerEntry> lights;  // one per light, in scene order
+  LedgerEntry total() const;
+  // Human-readable table.
+  void print(std::ostream& os) const;
+  // JSON: {"total": {...}, "lights": [{...}, ...]}; each entry holds every term
+  // per band ("r", "g", "b") and summed ("sum"), and rel_imbalance.
+  std::string to_json() const;
+};
+
+}  // namespace frustra

@@ -1,0 +1,24 @@
+// Light sources as the light pass sees them: the primary beams that tile a
+// light's emission exactly, and the flux a light sends through a polygon.
+#pragma once
+
+#include "frustra/beam.h"
+#include "frustra/polygon.h"
+#include "frustra/scene.h"
+
+#include <vector>
+
+namespace frustra {
+
+// Primary beams of a point or spot light. Together they cover every direction
+// the light emits into (the sphere for a point light, a polygonal cone
+// circumscribing the outer cone for a spot light), and neighbouring beams share
+// their side planes exactly, so no direction is lost or counted twice.
+std::vector<Beam> primary_beams(const Light& light, int light_index);
+
+// Integral of the light's angular falloff over the directions from `apex`
+// through `poly` (steradians; the solid angle for a point light). The light's
+// flux through the polygon is intensity times this.
+double falloff_solid_angle(const Light& light, const ConvexPolygon& poly, const Vec3& apex);
+
+}  // namespace frustra

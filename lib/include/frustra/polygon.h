@@ -1,0 +1,69 @@
+// Convex polygons in 3D and their splitting by planes through three points.
+//
+// Fragments, escaped parts and footprints are all convex polygons. A polygon is
+// split by a plane given as three stored points, so that the side of every vertex
+// is an exact orient3d decision, taken once per split and kept: the two halves
+// share the constructed vertices bit for bit, and never disagree about them.
+#pragma once
+
+#include "frustra/math.h"
+#include "frustra/predicates.h"
+
+#include <vector>
+
+namespace frustra {
+
+// A plane through three points, oriented by (b - a) x (c - a). Only its points
+// are stored: every side test is orient3d on them.
+struct PointPlane {
+  Vec3 a, b, c;
+  Sign side(const Vec3& p) const { return orient3d(a, b, c, p); }
+  PointPlane flipped() const { return {a, c, b}; }
+};
+
+struct ConvexPolygon {
+  std::vector<Vec3> v;
+
+  bool empty() const { return v.size() < 3; }
+  Bounds3 bounds() const;
+  Vec3 centroid() const;
+};
+
+// Splits `poly` by `plane` into the part on the positive side (with the plane's
+// zero set) and the part on the negative side. Either output may be empty.
+// Vertices on the plane go to both halves. New vertices are constructed
+// canonically (the same edge and plane give the same bits whichever way round
+// they are passed), so neighbouring polygons cut by one plane stay watertight.
+void split(const ConvexPolygon& poly, const PointPlane& plane, ConvexPolygon* positive,
+           ConvexPolygon* negative);
+
+// Keeps the part of `poly` on the positive side of `plane`.
+ConvexPolygon clip(const ConvexPolygon& poly, const PointPlane& plane);
+
+// Drops consecutive duplicate vertices and, when every vertex is collinear as
+// seen from `apex` (the polygon covers no solid angle), empties the polygon.
+void normalise_against(ConvexPolygon& poly, const Vec3& apex);
+
+// Reverses the polygon if needed so that, seen from `apex`, its cone is the
+// intersection of the positive sides of the planes (apex, v[i], v[i+1]).
+void orient_positive(ConvexPolygon& poly, const Vec3& apex);
+
+// Whether the ray from `apex` through x passes through the (positively
+// oriented) polygon, boundary included. Exact.
+bool cone_contains(const ConvexPolygon& poly, const Vec3& apex, const Vec3& x);
+
+// The same with a half-open rule, for polygons that tile the directions about
+// `apex` (the sections of beams): a point exactly on a side plane belongs to the
+// polygon that owns that side, and of two polygons sharing a side exactly one
+// does, because the side's vertices come in opposite orders in the two. Exact.
+bool cone_contains_half_open(const ConvexPolygon& poly, const Vec3& apex, const Vec3& x);
+
+// Solid angle subtended by the polygon at `apex` (steradians, >= 0), by the
+// formula of Van Oosterom and Strackee (1983) over a fan of triangles.
+double solid_angle(const ConvexPolygon& poly, const Vec3& apex);
+double solid_angle(const Vec3& apex, const Vec3& a, const Vec3& b, const Vec3& c);
+
+// Area of the polygon (m^2).
+double area(const ConvexPolygon& poly);
+
+}  // namespace frustra

@@ -1,0 +1,38 @@
+// Exact geometric predicates: every topological decision in frustra goes through
+// here. They are evaluated with CGAL's Exact_predicates_inexact_constructions_kernel:
+// a floating-point filter answers when it can certify the sign, and exact
+// arithmetic decides when it cannot. The answer is exact for the double inputs
+// given; ZERO is a real case for the caller to handle, never rounding noise.
+#pragma once
+
+#include "frustra/math.h"
+
+#include <cstdint>
+
+namespace frustra {
+
+enum class Sign : int { Negative = -1, Zero = 0, Positive = 1 };
+
+inline Sign operator-(Sign s) { return static_cast<Sign>(-static_cast<int>(s)); }
+
+// Sign of the orientation of (a, b, c, d): Positive when d lies on the side of
+// the plane through a, b, c towards which (b - a) x (c - a) points.
+Sign orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
+
+// Orientation of (a, b, c) in the plane, on the coordinates (u, v) = (axis0, axis1).
+Sign orient2d(double ax, double ay, double bx, double by, double cx, double cy);
+
+// Whether a, b, c are collinear (exactly).
+bool collinear(const Vec3& a, const Vec3& b, const Vec3& c);
+
+// Per-thread counts: predicate calls, how many the float filter could not
+// certify (so exact arithmetic decided), and how many of those were exactly
+// zero. Exposed so a render can say where its degeneracies are.
+struct PredicateStats {
+  std::uint64_t calls = 0;
+  std::uint64_t filter_failures = 0;
+  std::uint64_t zero_results = 0;
+};
+PredicateStats& predicate_stats();
+
+}  // namespace frustra

@@ -1,0 +1,74 @@
+// The scene: flat triangles with materials, punctual lights and cameras, as
+// loaded from glTF (see gltf_loader.h). Immutable once built; the light and
+// camera passes only read it, so they can run in parallel.
+#pragma once
+
+#include "frustra/bvh.h"
+#include "frustra/math.h"
+#include "frustra/spectrum.h"
+#include "frustra/triangle.h"
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace frustra {
+
+enum class MaterialKind { Diffuse, Mirror, Glass };
+
+struct Material {
+  std::string name;
+  MaterialKind kind = MaterialKind::Diffuse;
+  Spectrum base_color{1.0};  // albedo (diffuse) or reflectance (mirror)
+  Spectrum emission{0.0};    // emitted radiance seen by the camera, W/(m^2 sr)
+  double ior = 1.5;
+  bool double_sided = false;
+  bool thin_walled = true;  // glass without KHR_materials_volume
+};
+
+enum class LightKind { Point, Spot, Directional };
+
+struct Light {
+  std::string name;
+  LightKind kind = LightKind::Point;
+  Vec3 position{0.0};
+  Vec3 direction{0.0, 0.0, -1.0};  // spot axis or directional travel direction (unit)
+  // Radiant intensity (point, spot; W/sr per band) or irradiance (directional; W/m^2).
+  Spectrum intensity{0.0};
+  double inner_cone = 0.0;  // radians, spot only
+  double outer_cone = kPi / 4.0;
+
+  // Spot falloff factor in [0, 1] for a unit direction leaving the light, by
+  // glTF's formula (smooth between the inner and the outer cone). 1 for points.
+  double falloff(const Vec3& unit_dir) const;
+  // Radiant flux, W per band.
+  Spectrum flux() const;
+};
+
+struct Camera {
+  std::string name;
+  Vec3 position{0.0};
+  Vec3 right{1, 0, 0}, up{0, 1, 0}, forward{0, 0, -1};  // orthonormal, world space
+  double yfov = kPi / 4.0;
+  double aspect = 4.0 / 3.0;
+};
+
+struct Scene {
+  std::string source;  // file name, for messages
+  std::vector<Triangle> triangles;
+  std::vector<Material> materials;
+  std::vector<Light> lights;
+  std::vector<Camera> cameras;
+  std::size_t degenerate_triangles = 0;  // zero-area triangles left out
+  std::vector<std::string> warnings;     // what was ignored or assumed while loading
+  Bvh bvh;
+
+  // Builds the acceleration structure; call once the triangles are final.
+  void finalise();
+  Bounds3 bounds() const { return bvh.bounds(); }
+  // The camera named `name`, or the first one; throws SceneError when absent.
+  const Camera& camera(const std::string& name = {}) const;
+};
+
+}  // namespace frustra

@@ -1,0 +1,177 @@
+#include "frustra/bvh.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace frustra {
+namespace {
+
+constexpr std::uint32_t kLeafSize = 4;
+
+// Woop, Benthin and Wald 2013: shear the triangle into the ray's frame so that
+// the edge functions are evaluated the same way for both triangles sharing an
+// edge; a zero edge function is resolved in double as a tie, never a gap.
+bool hit_triangle(const Triangle& tri, const Ray& ray, int kx, int ky, int kz, double sx,
+                  double sy, double sz, double t_min, double t_max, double& t_out, bool& front) {
+  const Vec3 a = tri.v[0] - ray.origin, b = tri.v[1] - ray.origin, c = tri.v[2] - ray.origin;
+  const double ax = a[kx] - sx * a[kz], ay = a[ky] - sy * a[kz];
+  const double bx = b[kx] - sx * b[kz], by = b[ky] - sy * b[kz];
+  const double cx = c[kx] - sx * c[kz], cy = c[ky] - sy * c[kz];
+  const double u = cx * by - cy * bx;
+  const double v = ax * cy - ay * cx;
+  const double w = bx * ay - by * ax;
+  if ((u < 0 || v < 0 || w < 0) && (u > 0 || v > 0 || w > 0)) return false;
+  const double det = u + v + w;
+  if (det == 0.0) return false;
+  const double az = sz * a[kz], bz = sz * b[kz], cz = sz * c[kz];
+  const double t_scaled = u * az + v * bz + w * cz;
+  const double t = t_scaled / det;
+  if (!(t > t_min && t <= t_max)) return false;
+  t_out = t;
+  front = glm::dot(tri.normal(), ray.dir) < 0.0;
+  return true;
+}
+
+}  // namespace
+
+void Bvh::build(std::span<const Triangle> triangles) {
+  nodes_.clear();
+  order_.resize(triangles.size());
+  std::iota(order_.begin(), order_.end(), 0);
+  if (triangles.empty()) return;
+  std::vector<Bounds3> boxes(triangles.size());
+  std::vector<Vec3> centres(triangles.size());
+  for (std::size_t i = 0; i < triangles.size(); ++i) {
+    boxes[i] = triangles[i].bounds();
+    centres[i] = boxes[i].centre();
+  }
+  nodes_.reserve(2 * triangles.size() / kLeafSize + 1);
+  // Median split on the longest axis of the centroid bounds; iterative, so deep
+  // trees cannot overflow the stack.
+  struct Task { std::uint32_t node, begin, end; };
+  std::vector<Task> stack;
+  nodes_.push_back({});
+  stack.push_back({0, 0, std::uint32_t(triangles.size())});
+  while (!stack.empty()) {
+    const Task task = stack.back();
+    stack.pop_back();
+    Bounds3 box, cbox;
+    for (std::uint32_t i = task.begin; i < task.end; ++i) {
+      box.extend(boxes[order_[i]]);
+      cbox.extend(centres[order_[i]]);
+    }
+    nodes_[task.node].box = box;
+    const std::uint32_t n = task.end - task.begin;
+    const Vec3 ext = cbox.hi - cbox.lo;
+    const int axis = ext.x >= ext.y && ext.x >= ext.z ? 0 : (ext.y >= ext.z ? 1 : 2);
+    if (n <= kLeafSize || ext[axis] <= 0.0) {
+      nodes_[task.node].first = task.begin;
+      nodes_[task.node].count = n;
+      continue;
+    }
+    const std::uint32_t mid = task.begin + n / 2;
+    std::nth_element(order_.begin() + task.begin, order_.begin() + mid, order_.begin() + task.end,
+                     [&](int l, int r) {
+                       if (centres[l][axis] != centres[r][axis])
+                         return centres[l][axis] < centres[r][axis];
+                       return l < r;
+                     });
+    const std::uint32_t left = std::uint32_t(nodes_.size());
+    nodes_.push_back({});
+    const std::uint32_t right = std::uint32_t(nodes_.size());
+    nodes_.push_back({});
+    nodes_[task.node].first = left;
+    nodes_[task.node].right = right;
+    nodes_[task.node].count = 0;
+    stack.push_back({right, mid, task.end});
+    stack.push_back({left, task.begin, mid});
+  }
+}
+
+RayHit Bvh::intersect(std::span<const Triangle> triangles, const Ray& ray, double t_min,
+                      double t_max, int ignore) const {
+  RayHit best;
+  if (nodes_.empty()) return best;
+  // Ray frame of Woop et al.: kz the dominant axis, winding kept by swapping.
+  int kz = 0;
+  const Vec3 ad = glm::abs(ray.dir);
+  if (ad.y > ad[kz]) kz = 1;
+  if (ad.z > ad[kz]) kz = 2;
+  int kx = (kz + 1) % 3, ky = (kx + 1) % 3;
+  if (ray.dir[kz] < 0.0) std::swap(kx, ky);
+  const double sx = ray.dir[kx] / ray.dir[kz], sy = ray.dir[ky] / ray.dir[kz],
+               sz = 1.0 / ray.dir[kz];
+  const Vec3 inv = 1.0 / ray.dir;
+  double t_best = t_max;
+  std::uint32_t stack[128];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const Node& node = nodes_[stack[--top]];
+    // Slab test, conservative against rounding (it only prunes).
+    double t0 = t_min, t1 = t_best;
+    bool miss = false;
+    for (int k = 0; k < 3 && !miss; ++k) {
+      double ta = (node.box.lo[k] - ray.origin[k]) * inv[k];
+      double tb = (node.box.hi[k] - ray.origin[k]) * inv[k];
+      if (ta > tb) std::swap(ta, tb);
+      if (std::isnan(ta) || std::isnan(tb)) continue;  // ray in the slab's plane
+      tb *= 1.0 + 4e-16;                                // Ize 2013, robust BVH traversal
+      t0 = std::max(t0, ta);
+      t1 = std::min(t1, tb);
+      miss = t0 > t1;
+    }
+    if (miss) continue;
+    if (node.count > 0) {
+      for (std::uint32_t i = node.first; i < node.first + node.count; ++i) {
+        const int tri = order_[i];
+        if (tri == ignore) continue;
+        double t;
+        bool front;
+        // Ties (equal t) go to the lower index, so the answer does not depend on
+        // traversal order.
+        if (hit_triangle(triangles[tri], ray, kx, ky, kz, sx, sy, sz, t_min, t_best, t, front) &&
+            (t < t_best || best.triangle < 0 || tri < best.triangle)) {
+          t_best = t;
+          best = {tri, t, front};
+        }
+      }
+    } else if (top + 2 <= 128) {
+      stack[top++] = node.right;
+      stack[top++] = node.first;
+    }
+  }
+  return best;
+}
+
+void Bvh::query_region(std::span<const PointPlane> planes, std::vector<int>& out) const {
+  out.clear();
+  if (nodes_.empty()) return;
+  std::vector<std::uint32_t> stack{0};
+  while (!stack.empty()) {
+    const std::uint32_t index = stack.back();
+    stack.pop_back();
+    const Node& node = nodes_[index];
+    bool outside = false;
+    for (const PointPlane& plane : planes) {
+      bool all_neg = true;
+      for (int c = 0; c < 8 && all_neg; ++c)
+        all_neg = plane.side(node.box.corner(c)) == Sign::Negative;
+      if (all_neg) {
+        outside = true;
+        break;
+      }
+    }
+    if (outside) continue;
+    if (node.count > 0) {
+      for (std::uint32_t i = node.first; i < node.first + node.count; ++i) out.push_back(order_[i]);
+    } else {
+      stack.push_back(node.right);
+      stack.push_back(node.first);
+    }
+  }
+  std::sort(out.begin(), out.end());
+}
+
+}  // namespace frustra

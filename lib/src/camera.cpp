@@ -1,0 +1,20 @@
+#include "frustra/camera.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace frustra {
+
+int image_height(const Camera& camera, int width) {
+  return std::max(1, int(std::lround(width / camera.aspect)));
+}
+
+Ray camera_ray(const Camera& camera, int width, int height, double x, double y) {
+  const double tan_half = std::tan(0.5 * camera.yfov);
+  // The image plane spans [-aspect, aspect] x [-1, 1] times tan(yfov / 2).
+  const double u = (2.0 * x / width - 1.0) * tan_half * camera.aspect;
+  const double v = (1.0 - 2.0 * y / height) * tan_half;
+  return {camera.position, camera.forward + camera.right * u + camera.up * v};
+}
+
+}  // namespace frustra

@@ -1,0 +1,603 @@
+// glTF 2.0 to Scene. tinygltf parses the JSON and the GLB container; it is
+// lenient, so every index, range, count and component type is checked here
+// before it is used (shared/TOOLCHAIN.md: it accepted 289 of 372 broken files).
+#include "frustra/gltf_loader.h"
+
+#include "frustra/errors.h"
+#include "frustra/predicates.h"
+
+#include <tiny_gltf.h>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <glm/gtc/type_ptr.hpp>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <functional>
+#include <array>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+
+namespace frustra {
+namespace {
+
+// Extensions frustra understands. Listed in extensionsRequired, anything else
+// is an error; merely used, it is ignored with a warning.
+const std::set<std::string> kSupportedExtensions = {
+    "KHR_lights_punctual",      "KHR_materials_transmission", "KHR_materials_ior",
+    "KHR_materials_volume",     "KHR_materials_dispersion",   "KHR_materials_emissive_strength",
+    "KHR_mesh_quantization",
+};
+// Material extensions read by this loader (the others are ignored with a warning).
+const std::set<std::string> kMaterialExtensions = {
+    "KHR_materials_transmission", "KHR_materials_ior", "KHR_materials_volume",
+    "KHR_materials_dispersion", "KHR_materials_emissive_strength",
+};
+// glTF's threshold between smooth specular and rough: frustra renders only
+// perfectly smooth specular surfaces (shared/SCENES.md).
+constexpr double kSmoothRoughness = 0.01;
+
+class Loader {
+ public:
+  Loader(const std::string& name, const LoadOptions& options) : name_(name), options_(options) {}
+
+  Scene load(const tinygltf::Model& model);
+
+ private:
+  [[noreturn]] void fail(const std::string& element, const std::string& what) const {
+    throw SceneError(name_ + ": " + element + ": " + what);
+  }
+  void warn(const std::string& w) {
+    if (warned_.insert(w).second) scene_.warnings.push_back(name_ + ": " + w);
+  }
+
+  std::vector<double> read_accessor(int index, const std::string& element, int& components,
+                                    std::size_t& count, bool integral_only = false) const;
+  void check_extensions();
+  void load_materials();
+  void load_lights();
+  void visit(int node, const Mat4& parent, std::vector<int>& path);
+  void load_mesh(int mesh, const Mat4& world, int node);
+  void load_camera(int camera, const Mat4& world, int node);
+  void instance_light(int light, const Mat4& world, int node);
+  Vec3 finite_point(const Vec3& p, const std::string& element) const;
+
+  const tinygltf::Model* m_ = nullptr;
+  std::string name_;
+  LoadOptions options_;
+  Scene scene_;
+  std::set<std::string> warned_;
+  std::vector<Light> light_defs_;
+  int default_material_ = -1;
+};
+
+std::string at(const char* array, std::size_t i) {
+  return std::string(array) + "[" + std::to_string(i) + "]";
+}
+
+int component_size(int type) {
+  switch (type) {
+    case TINYGLTF_COMPONENT_TYPE_BYTE:
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
+    case TINYGLTF_COMPONENT_TYPE_SHORT:
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+    case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
+    default: return 0;
+  }
+}
+
+int type_components(int type) {
+  switch (type) {
+    case TINYGLTF_TYPE_SCALAR: return 1;
+    case TINYGLTF_TYPE_VEC2: return 2;
+    case TINYGLTF_TYPE_VEC3: return 3;
+    case TINYGLTF_TYPE_VEC4: return 4;
+    case TINYGLTF_TYPE_MAT2: return 4;
+    case TINYGLTF_TYPE_MAT3: return 9;
+    case TINYGLTF_TYPE_MAT4: return 16;
+    default: return 0;
+  }
+}
+
+// One component as a double, with glTF's normalisation for integer types.
+double decode(const unsigned char* p, int type, bool normalized) {
+  switch (type) {
+    case TINYGLTF_COMPONENT_TYPE_BYTE: {
+      const std::int8_t v = std::int8_t(*p);
+      return normalized ? std::max(v / 127.0, -1.0) : v;
+    }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return normalized ? *p / 255.0 : *p;
+    case TINYGLTF_COMPONENT_TYPE_SHORT: {
+      std::int16_t v;
+      std::memcpy(&v, p, 2);
+      return normalized ? std::max(v / 32767.0, -1.0) : v;
+    }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+      std::uint16_t v;
+      std::memcpy(&v, p, 2);
+      return normalized ? v / 65535.0 : v;
+    }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
+      std::uint32_t v;
+      std::memcpy(&v, p, 4);
+      return normalized ? v / 4294967295.0 : v;
+    }
+    default: {
+      float v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
+  }
+}
+
+// The bytes of a bufferView, checked against its buffer.
+const unsigned char* view_bytes(const tinygltf::Model& m, int view, std::size_t& length,
+                                std::size_t& stride, const std::string& element,
+                                const std::function<void(const std::string&, const std::string&)>& fail) {
+  if (view < 0 || std::size_t(view) >= m.bufferViews.size())
+    fail(element, "bufferView " + std::to_string(view) + " does not exist (" +
+                      std::to_string(m.bufferViews.size()) + " bufferViews)");
+  const tinygltf::BufferView& bv = m.bufferViews[view];
+  const std::string bv_name = at("bufferViews", view);
+  if (bv.buffer < 0 || std::size_t(bv.buffer) >= m.buffers.size())
+    fail(bv_name, "buffer " + std::to_string(bv.buffer) + " does not exist (" +
+                      std::to_string(m.buffers.size()) + " buffers)");
+  const std::size_t size = m.buffers[bv.buffer].data.size();
+  if (bv.byteOffset > size || bv.byteLength > size - bv.byteOffset)
+    fail(bv_name, "bytes [" + std::to_string(bv.byteOffset) + ", " +
+                      std::to_string(bv.byteOffset + bv.byteLength) + ") lie outside buffer " +
+                      std::to_string(bv.buffer) + " (" + std::to_string(size) + " bytes)");
+  length = bv.byteLength;
+  stride = bv.byteStride;
+  return m.buffers[bv.buffer].data.data() + bv.byteOffset;
+}
+
+std::vector<double> Loader::read_accessor(int index, const std::string& element, int& components,
+                                          std::size_t& count, bool integral_only) const {
+  const tinygltf::Model& m = *m_;
+  if (index < 0 || std::size_t(index) >= m.accessors.size())
+    fail(element, "accessor " + std::to_string(index) + " does not exist (" +
+                      std::to_string(m.accessors.size()) + " accessors)");
+  const tinygltf::Accessor& acc = m.accessors[index];
+  const std::string name = at("accessors", index);
+  components = type_components(acc.type);
+  const int csize = component_size(acc.componentType);
+  if (components == 0) fail(name, "unknown type " + std::to_string(acc.type));
+  if (csize == 0) fail(name, "unknown componentType " + std::to_string(acc.componentType));
+  if (integral_only && acc.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT)
+    fail(name, "indices must be unsigned integers, not floats");
+  count = acc.count;
+  const std::size_t elem = std::size_t(csize) * components;
+  auto failer = [this](const std::string& e, const std::string& w) { fail(e, w); };
+  std::vector<double> out;
+  if (acc.bufferView >= 0) {
+    std::size_t length, stride;
+    const unsigned char* bytes = view_bytes(m, acc.bufferView, length, stride, name, failer);
+    if (stride == 0) stride = elem;
+    if (stride < elem) fail(name, "byteStride " + std::to_string(stride) +
+                                      " is smaller than one element (" + std::to_string(elem) + " bytes)");
+    if (count > 0) {
+      // Overflow-safe: offset + stride * (count - 1) + elem <= length.
+      if (acc.byteOffset > length || elem > length - acc.byteOffset ||
+          (count - 1) > (length - acc.byteOffset - elem) / stride)
+        fail(name, std::to_string(count) + " elements from byte " + std::to_string(acc.byteOffset) +
+                       " do not fit in bufferView " + std::to_string(acc.bufferView) + " (" +
+                       std::to_string(length) + " bytes)");
+    }
+    out.resize(count * components);
+    for (std::size_t i = 0; i < count; ++i)
+      for (int c = 0; c < components; ++c)
+        out[i * components + c] =
+            decode(bytes + acc.byteOffset + i * stride + std::size_t(c) * csize, acc.componentType,
+                   acc.normalized);
+  } else {
+    // No bufferView: zeros, unless sparse values replace some (glTF 3.6.2.3).
+    if (!acc.sparse.isSparse) fail(name, "has neither a bufferView nor sparse values");
+    if (count > (std::size_t(1) << 28)) fail(name, "count " + std::to_string(count) + " is absurdly large");
+    out.assign(count * components, 0.0);
+  }
+  if (acc.sparse.isSparse) {
+    const std::string sname = name + ".sparse";
+    if (acc.sparse.count < 0 || std::size_t(acc.sparse.count) > count)
+      fail(sname, "count " + std::to_string(acc.sparse.count) + " exceeds the accessor's " +
+                      std::to_string(count));
+    const std::size_t n = std::size_t(acc.sparse.count);
+    const int isize = component_size(acc.sparse.indices.componentType);
+    if (isize == 0 || acc.sparse.indices.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT ||
+        acc.sparse.indices.componentType == TINYGLTF_COMPONENT_TYPE_BYTE ||
+        acc.sparse.indices.componentType == TINYGLTF_COMPONENT_TYPE_SHORT)
+      fail(sname, "indices have an invalid componentType");
+    std::size_t ilen, vlen, unused;
+    const unsigned char* ib = view_bytes(m, acc.sparse.indices.bufferView, ilen, unused, sname + ".indices", failer);
+    const unsigned char* vb = view_bytes(m, acc.sparse.values.bufferView, vlen, unused, sname + ".values", failer);
+    const std::size_t ioff = std::size_t(std::max(0, acc.sparse.indices.byteOffset));
+    const std::size_t voff = std::size_t(std::max(0, acc.sparse.values.byteOffset));
+    if (ioff > ilen || n > (ilen - ioff) / isize) fail(sname, "indices overrun their bufferView");
+    if (voff > vlen || n > (vlen - voff) / elem) fail(sname, "values overrun their bufferView");
+    for (std::size_t i = 0; i < n; ++i) {
+      const double target = decode(ib + ioff + i * isize, acc.sparse.indices.componentType, false);
+      if (target >= double(count))
+        fail(sname, "index " + std::to_string(std::size_t(target)) + " out of range (" +
+                        std::to_string(count) + " elements)");
+      for (int c = 0; c < components; ++c)
+        out[std::size_t(target) * components + c] =
+            decode(vb + voff + i * elem + std::size_t(c) * csize, acc.componentType, acc.normalized);
+    }
+  }
+  return out;
+}
+
+double number(const tinygltf::Value& v, const char* key, double fallback) {
+  if (!v.IsObject() || !v.Has(key)) return fallback;
+  const tinygltf::Value& x = v.Get(key);
+  return x.IsNumber() ? x.GetNumberAsDouble() : fallback;
+}
+
+void Loader::check_extensions() {
+  for (const std::string& e : m_->extensionsRequired)
+    if (!kSupportedExtensions.count(e))
+      fail("extensionsRequired", "extension '" + e + "' is required by the file but not supported by frustra");
+  for (const std::string& e : m_->extensionsUsed)
+    if (!kSupportedExtensions.count(e)) warn("extension '" + e + "' is not supported and is ignored");
+}
+
+void Loader::load_materials() {
+  for (std::size_t i = 0; i < m_->materials.size(); ++i) {
+    const tinygltf::Material& src = m_->materials[i];
+    const std::string element = at("materials", i);
+    Material mat;
+    mat.name = src.name.empty() ? element : src.name;
+    const auto& pbr = src.pbrMetallicRoughness;
+    const std::vector<double>& bc = pbr.baseColorFactor;
+    if (bc.size() >= 3) mat.base_color = {bc[0], bc[1], bc[2]};
+    for (int c = 0; c < 3; ++c)
+      if (!std::isfinite(mat.base_color[c]) || mat.base_color[c] < 0.0)
+        fail(element, "baseColorFactor must be finite and non-negative");
+    mat.double_sided = src.doubleSided;
+    double emissive_strength = 1.0;
+    double transmission = 0.0;
+    bool volume = false;
+    for (const auto& [ext, value] : src.extensions) {
+      if (!kMaterialExtensions.count(ext)) {
+        warn(element + " ('" + mat.name + "'): extension '" + ext + "' is ignored");
+        continue;
+      }
+      if (ext == "KHR_materials_transmission") transmission = number(value, "transmissionFactor", 0.0);
+      if (ext == "KHR_materials_ior") mat.ior = number(value, "ior", 1.5);
+      if (ext == "KHR_materials_volume") volume = number(value, "thicknessFactor", 0.0) > 0.0;
+      if (ext == "KHR_materials_emissive_strength")
+        emissive_strength = number(value, "emissiveStrength", 1.0);
+    }
+    if (!std::isfinite(mat.ior) || mat.ior < 1.0) fail(element, "ior must be a finite number >= 1");
+    const std::vector<double>& em = src.emissiveFactor;
+    if (em.size() >= 3) mat.emission = Spectrum(em[0], em[1], em[2]) * emissive_strength;
+    const double metallic = pbr.metallicFactor, roughness = pbr.roughnessFactor;
+    if (transmission >= 1.0 && roughness <= kSmoothRoughness) {
+      mat.kind = MaterialKind::Glass;
+      mat.thin_walled = !volume;
+    } else if (metallic >= 1.0 && transmission == 0.0 && roughness <= kSmoothRoughness) {
+      mat.kind = MaterialKind::Mirror;
+    } else if (metallic >= 1.0 || transmission > 0.0) {
+      warn(element + " ('" + mat.name + "'): rough or partial metal/glass (roughness " +
+           std::to_string(roughness) + ") is rendered as diffuse");
+    }
+    if (pbr.baseColorTexture.index >= 0)
+      warn(element + " ('" + mat.name + "'): baseColorTexture is not used yet; baseColorFactor alone is the albedo");
+    scene_.materials.push_back(mat);
+  }
+}
+
+void Loader::load_lights() {
+  const double scale = options_.light_units == LightUnits::Photometric ? 1.0 / kLumensPerWatt : 1.0;
+  for (std::size_t i = 0; i < m_->lights.size(); ++i) {
+    const tinygltf::Light& src = m_->lights[i];
+    const std::string element = "KHR_lights_punctual.lights[" + std::to_string(i) + "]";
+    Light l;
+    l.name = src.name.empty() ? element : src.name;
+    if (src.type == "point") l.kind = LightKind::Point;
+    else if (src.type == "spot") l.kind = LightKind::Spot;
+    else if (src.type == "directional") l.kind = LightKind::Directional;
+    else fail(element, "unknown light type '" + src.type + "'");
+    if (!std::isfinite(src.intensity) || src.intensity < 0.0)
+      fail(element, "intensity must be a finite, non-negative number (it is " + std::to_string(src.intensity) + ")");
+    Spectrum color(1.0);
+    if (src.color.size() >= 3) color = {src.color[0], src.color[1], src.color[2]};
+    for (int c = 0; c < 3; ++c)
+      if (!std::isfinite(color[c]) || color[c] < 0.0) fail(element, "color must be finite and non-negative");
+    l.intensity = color * (src.intensity * scale);
+    if (src.range > 0.0) warn(element + ": range is ignored (light falls off as 1/r^2)");
+    if (l.kind == LightKind::Spot) {
+      l.inner_cone = src.spot.innerConeAngle;
+      l.outer_cone = src.spot.outerConeAngle;
+      if (!(l.inner_cone >= 0.0 && l.inner_cone < l.outer_cone && l.outer_cone <= kPi / 2.0))
+        fail(element, "spot cone angles must satisfy 0 <= innerConeAngle < outerConeAngle <= pi/2");
+    }
+    light_defs_.push_back(l);
+  }
+}
+
+Mat4 local_transform(const tinygltf::Node& n) {
+  if (n.matrix.size() == 16) return glm::make_mat4(n.matrix.data());
+  Mat4 t(1.0);
+  if (n.translation.size() == 3) t = glm::translate(t, Vec3(n.translation[0], n.translation[1], n.translation[2]));
+  if (n.rotation.size() == 4)
+    t = t * glm::mat4_cast(glm::dquat(n.rotation[3], n.rotation[0], n.rotation[1], n.rotation[2]));
+  if (n.scale.size() == 3) t = glm::scale(t, Vec3(n.scale[0], n.scale[1], n.scale[2]));
+  return t;
+}
+
+Vec3 Loader::finite_point(const Vec3& p, const std::string& element) const {
+  for (int c = 0; c < 3; ++c) {
+    if (!std::isfinite(p[c])) fail(element, "a vertex coordinate is NaN or infinite");
+    if (std::abs(p[c]) > kMaxCoordinate) {
+      std::ostringstream os;
+      os << "a vertex coordinate (" << p[c] << ") exceeds " << kMaxCoordinate << " in magnitude";
+      fail(element, os.str());
+    }
+  }
+  return p;
+}
+
+void Loader::visit(int node, const Mat4& parent, std::vector<int>& path) {
+  if (node < 0 || std::size_t(node) >= m_->nodes.size())
+    fail(path.empty() ? "scene" : at("nodes", path.back()), "node " + std::to_string(node) + " does not exist");
+  for (int p : path)
+    if (p == node) fail(at("nodes", node), "the node hierarchy has a cycle");
+  const tinygltf::Node& n = m_->nodes[node];
+  for (double x : n.matrix) if (!std::isfinite(x)) fail(at("nodes", node), "matrix is not finite");
+  for (double x : n.translation) if (!std::isfinite(x)) fail(at("nodes", node), "translation is not finite");
+  for (double x : n.rotation) if (!std::isfinite(x)) fail(at("nodes", node), "rotation is not finite");
+  for (double x : n.scale) if (!std::isfinite(x)) fail(at("nodes", node), "scale is not finite");
+  const Mat4 world = parent * local_transform(n);
+  if (n.mesh >= 0) load_mesh(n.mesh, world, node);
+  if (n.camera >= 0) load_camera(n.camera, world, node);
+  auto it = n.extensions.find("KHR_lights_punctual");
+  if (it != n.extensions.end() && it->second.Has("light")) {
+    const tinygltf::Value& v = it->second.Get("light");
+    if (!v.IsNumber()) fail(at("nodes", node), "KHR_lights_punctual.light is not an index");
+    instance_light(int(v.GetNumberAsDouble()), world, node);
+  }
+  path.push_back(node);
+  for (int child : n.children) visit(child, world, path);
+  path.pop_back();
+}
+
+void Loader::instance_light(int light, const Mat4& world, int node) {
+  if (light < 0 || std::size_t(light) >= light_defs_.size())
+    fail(at("nodes", node), "light " + std::to_string(light) + " does not exist (" +
+                                std::to_string(light_defs_.size()) + " lights)");
+  Light l = light_defs_[light];
+  l.position = finite_point(Vec3(world * glm::dvec4(0, 0, 0, 1)), at("nodes", node));
+  const Vec3 d = Vec3(world * glm::dvec4(0, 0, -1, 0));
+  if (!(glm::length(d) > 0.0) || !std::isfinite(glm::length(d)))
+    fail(at("nodes", node), "the light's transform is singular");
+  l.direction = glm::normalize(d);
+  scene_.lights.push_back(l);
+}
+
+void Loader::load_camera(int camera, const Mat4& world, int node) {
+  if (camera < 0 || std::size_t(camera) >= m_->cameras.size())
+    fail(at("nodes", node), "camera " + std::to_string(camera) + " does not exist");
+  const tinygltf::Camera& src = m_->cameras[camera];
+  const std::string element = at("cameras", camera);
+  if (src.type != "perspective") {
+    warn(element + ": only perspective cameras are supported; '" + src.type + "' is skipped");
+    return;
+  }
+  Camera c;
+  c.name = src.name.empty() ? m_->nodes[node].name : src.name;
+  c.yfov = src.perspective.yfov;
+  if (!(c.yfov > 0.0 && c.yfov < kPi)) fail(element, "yfov must lie in (0, pi)");
+  c.aspect = src.perspective.aspectRatio;
+  if (c.aspect == 0.0) {
+    warn(element + ": no aspectRatio; 4:3 is assumed");
+    c.aspect = 4.0 / 3.0;
+  }
+  if (!(c.aspect > 0.0) || !std::isfinite(c.aspect)) fail(element, "aspectRatio must be positive");
+  c.position = finite_point(Vec3(world * glm::dvec4(0, 0, 0, 1)), at("nodes", node));
+  // Orthonormalise: a scaled or sheared camera node keeps its view direction.
+  const Vec3 f = -Vec3(world * glm::dvec4(0, 0, 1, 0));
+  const Vec3 u = Vec3(world * glm::dvec4(0, 1, 0, 0));
+  if (!(glm::length(glm::cross(f, u)) > 0.0)) fail(at("nodes", node), "the camera's transform is singular");
+  c.forward = glm::normalize(f);
+  c.right = glm::normalize(glm::cross(c.forward, u));
+  c.up = glm::cross(c.right, c.forward);
+  scene_.cameras.push_back(c);
+}
+
+void Loader::load_mesh(int mesh, const Mat4& world, int node) {
+  if (mesh < 0 || std::size_t(mesh) >= m_->meshes.size())
+    fail(at("nodes", node), "mesh " + std::to_string(mesh) + " does not exist (" +
+                                std::to_string(m_->meshes.size()) + " meshes)");
+  const bool flip = glm::determinant(world) < 0.0;  // mirrored instance: winding reverses
+  const tinygltf::Mesh& src = m_->meshes[mesh];
+  bool normals_warned = false;
+  for (std::size_t pi = 0; pi < src.primitives.size(); ++pi) {
+    const tinygltf::Primitive& prim = src.primitives[pi];
+    const std::string element = at("meshes", mesh) + "." + at("primitives", pi);
+    if (prim.mode == TINYGLTF_MODE_POINTS || prim.mode == TINYGLTF_MODE_LINE ||
+        prim.mode == TINYGLTF_MODE_LINE_LOOP || prim.mode == TINYGLTF_MODE_LINE_STRIP) {
+      warn(element + ": points and lines are skipped");
+      continue;
+    }
+    if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
+        prim.mode != TINYGLTF_MODE_TRIANGLE_FAN)
+      fail(element, "unknown mode " + std::to_string(prim.mode));
+    auto pos_it = prim.attributes.find("POSITION");
+    if (pos_it == prim.attributes.end()) fail(element, "has no POSITION attribute");
+    int comps;
+    std::size_t nverts;
+    const std::vector<double> pos = read_accessor(pos_it->second, element + ".POSITION", comps, nverts);
+    if (comps != 3) fail(element + ".POSITION", "must be VEC3");
+    std::vector<Vec3> verts(nverts);
+    for (std::size_t i = 0; i < nverts; ++i) {
+      const Vec3 local(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]);
+      if (!std::isfinite(local.x) || !std::isfinite(local.y) || !std::isfinite(local.z))
+        fail(element + ".POSITION", "vertex " + std::to_string(i) + " is NaN or infinite");
+      verts[i] = finite_point(Vec3(world * glm::dvec4(local, 1.0)),
+                              element + ".POSITION vertex " + std::to_string(i));
+    }
+    std::vector<std::size_t> idx;
+    if (prim.indices >= 0) {
+      std::size_t n;
+      const std::vector<double> raw = read_accessor(prim.indices, element + ".indices", comps, n, true);
+      if (comps != 1) fail(element + ".indices", "must be SCALAR");
+      idx.resize(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        if (raw[i] >= double(nverts))
+          fail(element, "index " + std::to_string(std::size_t(raw[i])) + " out of range (" +
+                            std::to_string(nverts) + " vertices)");
+        idx[i] = std::size_t(raw[i]);
+      }
+    } else {
+      idx.resize(nverts);
+      for (std::size_t i = 0; i < nverts; ++i) idx[i] = i;
+    }
+    std::vector<std::array<std::size_t, 3>> tris;
+    if (prim.mode == TINYGLTF_MODE_TRIANGLES) {
+      if (idx.size() % 3 != 0)
+        fail(element, std::to_string(idx.size()) + " indices do not make whole triangles");
+      for (std::size_t i = 0; i + 2 < idx.size(); i += 3) tris.push_back({idx[i], idx[i + 1], idx[i + 2]});
+    } else if (prim.mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
+      for (std::size_t i = 0; i + 2 < idx.size(); ++i)
+        tris.push_back({idx[i], idx[i + 1 + i % 2], idx[i + 2 - i % 2]});
+    } else {
+      for (std::size_t i = 1; i + 1 < idx.size(); ++i) tris.push_back({idx[i], idx[i + 1], idx[0]});
+    }
+    int material = prim.material;
+    if (material >= int(scene_.materials.size()))
+      fail(element, "material " + std::to_string(material) + " does not exist (" +
+                        std::to_string(scene_.materials.size()) + " materials)");
+    if (material < 0) {
+      if (default_material_ < 0) {
+        default_material_ = int(scene_.materials.size());
+        scene_.materials.push_back(Material{"default", MaterialKind::Diffuse});
+      }
+      material = default_material_;
+    }
+    // Vertex normals are ignored: warn once per mesh when they disagree with the faces.
+    std::vector<double> normals;
+    auto nit = prim.attributes.find("NORMAL");
+    if (nit != prim.attributes.end() && !normals_warned) {
+      std::size_t nn;
+      normals = read_accessor(nit->second, element + ".NORMAL", comps, nn);
+      if (comps != 3 || nn != nverts) fail(element + ".NORMAL", "must be VEC3 with one normal per vertex");
+    }
+    for (const auto& t : tris) {
+      Triangle tri;
+      for (int k = 0; k < 3; ++k) tri.v[k] = verts[t[k]];
+      if (flip) std::swap(tri.v[1], tri.v[2]);
+      tri.material = material;
+      tri.mesh = mesh;
+      tri.primitive = int(pi);
+      if (collinear(tri.v[0], tri.v[1], tri.v[2])) {
+        ++scene_.degenerate_triangles;
+        continue;
+      }
+      if (!normals.empty() && !normals_warned) {
+        const Vec3 face = glm::normalize(glm::cross(verts[t[1]] - verts[t[0]], verts[t[2]] - verts[t[0]]));
+        for (int k = 0; k < 3 && !normals_warned; ++k) {
+          const Vec3 vn(normals[3 * t[k]], normals[3 * t[k] + 1], normals[3 * t[k] + 2]);
+          const Vec3 wn = Vec3(glm::transpose(glm::inverse(world)) * glm::dvec4(vn, 0.0));
+          // A reporting threshold only (no geometry depends on it): 1 degree.
+          if (glm::length(wn) > 0.0 && glm::dot(glm::normalize(wn), face) * (flip ? -1.0 : 1.0) < 0.99985) {
+            warn(at("meshes", mesh) + " ('" + src.name + "'): vertex normals differ from the face normals; "
+                 "frustra ignores them and renders the triangles flat");
+            normals_warned = true;
+          }
+        }
+      }
+      scene_.triangles.push_back(tri);
+    }
+  }
+}
+
+Scene Loader::load(const tinygltf::Model& model) {
+  m_ = &model;
+  scene_.source = name_;
+  check_extensions();
+  load_materials();
+  load_lights();
+  std::vector<int> roots;
+  if (model.defaultScene >= 0 && std::size_t(model.defaultScene) < model.scenes.size()) {
+    roots = model.scenes[model.defaultScene].nodes;
+  } else if (model.defaultScene >= 0) {
+    fail("scene", "scene " + std::to_string(model.defaultScene) + " does not exist");
+  } else if (!model.scenes.empty()) {
+    roots = model.scenes[0].nodes;
+  } else {
+    // No scene: every node that is nobody's child is a root.
+    std::vector<bool> child(model.nodes.size(), false);
+    for (const auto& n : model.nodes)
+      for (int c : n.children)
+        if (c >= 0 && std::size_t(c) < child.size()) child[c] = true;
+    for (std::size_t i = 0; i < model.nodes.size(); ++i)
+      if (!child[i]) roots.push_back(int(i));
+  }
+  std::vector<int> path;
+  for (int r : roots) visit(r, Mat4(1.0), path);
+  if (scene_.lights.empty())
+    throw SceneError(name_ + ": the scene has no light (frustra needs a KHR_lights_punctual light on a node)");
+  if (scene_.degenerate_triangles > 0)
+    warn(std::to_string(scene_.degenerate_triangles) + " zero-area triangles are left out of the light pass");
+  scene_.finalise();
+  return std::move(scene_);
+}
+
+std::string read_file(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw SceneError(path + ": no such file");
+  if (std::filesystem::is_directory(path, ec)) throw SceneError(path + ": is a directory, not a glTF file");
+  std::ifstream is(path, std::ios::binary);
+  if (!is) throw SceneError(path + ": cannot open for reading");
+  std::ostringstream os;
+  os << is.rdbuf();
+  if (is.bad()) throw SceneError(path + ": read error");
+  return os.str();
+}
+
+// tinygltf would otherwise decode every image; textures are not used yet, so
+// they are left undecoded (and a broken image cannot fail the load).
+bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, int,
+                const unsigned char*, int, void*) {
+  return true;
+}
+
+}  // namespace
+
+Scene load_gltf_from_memory(const std::string& bytes, const std::string& name,
+                            const std::string& base_dir, const LoadOptions& options) {
+  tinygltf::TinyGLTF parser;
+  parser.SetImageLoader(skip_image, nullptr);
+  tinygltf::Model model;
+  std::string err, warn;
+  bool ok;
+  if (bytes.size() > std::numeric_limits<unsigned int>::max()) throw SceneError(name + ": file too large");
+  if (bytes.size() >= 4 && bytes.compare(0, 4, "glTF") == 0) {
+    ok = parser.LoadBinaryFromMemory(&model, &err, &warn,
+                                     reinterpret_cast<const unsigned char*>(bytes.data()),
+                                     unsigned(bytes.size()), base_dir);
+  } else {
+    ok = parser.LoadASCIIFromString(&model, &err, &warn, bytes.data(), unsigned(bytes.size()), base_dir);
+  }
+  if (!ok) {
+    while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
+    throw SceneError(name + ": not a valid glTF file: " + (err.empty() ? "parse error" : err));
+  }
+  Loader loader(name, options);
+  return loader.load(model);
+}
+
+Scene load_gltf(const std::string& path, const LoadOptions& options) {
+  const std::string bytes = read_file(path);
+  const std::string dir = std::filesystem::path(path).parent_path().string();
+  return load_gltf_from_memory(bytes, path, dir.empty() ? "." : dir, options);
+}
+
+}  // namespace frustra

@@ -1,0 +1,167 @@
+#include "frustra/lights.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace frustra {
+namespace {
+
+// Spot lights narrower than this get a fan of beams circumscribing their outer
+// cone; wider ones (up to glTF's limit of pi/2) the whole sphere.
+constexpr double kMaxFanCone = kPi / 3.0;
+constexpr int kFanBeams = 8;
+
+Beam make_beam(const Light& light, int light_index, std::vector<Vec3> corners) {
+  Beam b;
+  b.apex = light.position;
+  if (orient3d(b.apex, corners[0], corners[1], corners[2]) == Sign::Negative)
+    std::reverse(corners.begin(), corners.end());
+  b.corners = std::move(corners);
+  b.light = light_index;
+  b.intensity = light.intensity;
+  b.kind = BeamKind::Primary;
+  return b;
+}
+
+// An orthonormal frame around unit axis a (Duff et al. 2017, "Building an
+// Orthonormal Basis, Revisited").
+void frame(const Vec3& a, Vec3& u, Vec3& v) {
+  const double s = std::copysign(1.0, a.z);
+  const double p = -1.0 / (s + a.z);
+  const double q = a.x * a.y * p;
+  u = {1.0 + s * a.x * a.x * p, s * q, -s * a.x};
+  v = {q, s + a.y * a.y * p, -a.y};
+}
+
+// Gauss-Legendre nodes and weights on [-1, 1], by Newton's iteration on P_n.
+template <int N>
+struct GaussLegendre {
+  std::array<double, N> x{}, w{};
+  GaussLegendre() {
+    for (int i = 0; i < N; ++i) {
+      double z = std::cos(kPi * (i + 0.75) / (N + 0.5)), dp = 0.0;
+      for (int it = 0; it < 100; ++it) {
+        double p0 = 1.0, p1 = 0.0;
+        for (int k = 1; k <= N; ++k) {
+          const double p2 = p1;
+          p1 = p0;
+          p0 = ((2.0 * k - 1.0) * z * p1 - (k - 1.0) * p2) / k;
+        }
+        dp = N * (z * p0 - p1) / (z * z - 1.0);
+        const double dz = p0 / dp;
+        z -= dz;
+        if (std::abs(dz) < 1e-16) break;
+      }
+      x[i] = z;
+      w[i] = 2.0 / ((1.0 - z * z) * dp * dp);
+    }
+  }
+};
+
+// Antiderivative in c of the spot falloff f(c) (see Light::falloff).
+struct SpotProfile {
+  double co, s, cs;
+  explicit SpotProfile(const Light& l) {
+    co = std::cos(l.outer_cone);
+    s = std::max(1e-3, std::cos(l.inner_cone) - co);  // glTF's guard, as in Light::falloff
+    cs = std::min(1.0, co + s);
+  }
+  double H(double c) const {
+    if (c <= co) return 0.0;
+    const double k = std::min(c, cs) - co;
+    return k * k * k / (3.0 * s * s) + std::max(0.0, c - cs);
+  }
+  // G / sin^2 theta with G = H(1) - H(c); where f = 1 this is 1 / (1 + c).
+  double g(double c) const {
+    if (c >= cs) return 1.0 / (1.0 + c);
+    return (H(1.0) - H(c)) / (1.0 - c * c);
+  }
+};
+
+// The integral of f over a spherical polygon by Green's theorem on the sphere:
+// the integral equals the contour integral of G(theta) dphi about the spot axis,
+// and along a great arc from u to w, a . (omega x d omega) / sin^2 theta = dphi
+// reduces it to k * integral of g(a . omega(s)) ds with a constant k. Each arc is
+// cut where f has kinks and integrated by Gauss-Legendre, which is then exact
+// to rounding for these smooth pieces.
+double spot_integral(const Light& light, const ConvexPolygon& poly, const Vec3& apex) {
+  static const GaussLegendre<20> gl;
+  const SpotProfile prof(light);
+  const Vec3& a = light.direction;
+  double total = 0.0;
+  for (std::size_t i = 0; i < poly.v.size(); ++i) {
+    const Vec3 u = glm::normalize(poly.v[i] - apex);
+    const Vec3 w = glm::normalize(poly.v[(i + 1) % poly.v.size()] - apex);
+    const Vec3 perp = w - glm::dot(u, w) * u;
+    const double plen = glm::length(perp);
+    if (plen == 0.0) continue;
+    const Vec3 e = perp / plen;
+    const double alpha = std::atan2(plen, glm::dot(u, w));
+    const double k = glm::dot(a, glm::cross(u, e));
+    const double A = glm::dot(a, u), B = glm::dot(a, e);
+    const double R = std::hypot(A, B), phi0 = std::atan2(B, A);
+    std::vector<double> cuts{0.0, alpha};
+    for (double ck : {prof.co, prof.cs}) {
+      if (R == 0.0 || std::abs(ck) > R) continue;
+      const double d = std::acos(std::clamp(ck / R, -1.0, 1.0));
+      for (double s0 : {phi0 + d, phi0 - d})
+        for (double sh : {-2.0 * kPi, 0.0, 2.0 * kPi})
+          if (s0 + sh > 0.0 && s0 + sh < alpha) cuts.push_back(s0 + sh);
+    }
+    std::sort(cuts.begin(), cuts.end());
+    double edge = 0.0;
+    for (std::size_t c = 0; c + 1 < cuts.size(); ++c) {
+      const double lo = cuts[c], hi = cuts[c + 1];
+      const int panels = std::max(1, int(std::ceil((hi - lo) / 0.2)));
+      for (int p = 0; p < panels; ++p) {
+        const double pl = lo + (hi - lo) * p / panels, ph = lo + (hi - lo) * (p + 1) / panels;
+        const double mid = 0.5 * (pl + ph), half = 0.5 * (ph - pl);
+        for (int q = 0; q < 20; ++q) {
+          const double s = mid + half * gl.x[q];
+          edge += gl.w[q] * half * prof.g(A * std::cos(s) + B * std::sin(s));
+        }
+      }
+    }
+    total += k * edge;
+  }
+  return std::abs(total);
+}
+
+}  // namespace
+
+std::vector<Beam> primary_beams(const Light& light, int light_index) {
+  std::vector<Beam> beams;
+  const Vec3& o = light.position;
+  if (light.kind == LightKind::Spot && light.outer_cone < kMaxFanCone) {
+    Vec3 u, v;
+    frame(light.direction, u, v);
+    // Rim of a polygon circumscribing the outer cone's circle.
+    const double beta = std::atan(std::tan(light.outer_cone) / std::cos(kPi / kFanBeams));
+    std::vector<Vec3> rim(kFanBeams);
+    for (int k = 0; k < kFanBeams; ++k) {
+      const double phi = 2.0 * kPi * k / kFanBeams;
+      rim[k] = o + light.direction * std::cos(beta) +
+               (u * std::cos(phi) + v * std::sin(phi)) * std::sin(beta);
+    }
+    const Vec3 centre = o + light.direction;
+    for (int k = 0; k < kFanBeams; ++k)
+      beams.push_back(make_beam(light, light_index, {centre, rim[k], rim[(k + 1) % kFanBeams]}));
+    return beams;
+  }
+  // The octahedron: eight beams, one per octant.
+  for (int oct = 0; oct < 8; ++oct) {
+    const double sx = (oct & 1) ? -1.0 : 1.0, sy = (oct & 2) ? -1.0 : 1.0,
+                 sz = (oct & 4) ? -1.0 : 1.0;
+    beams.push_back(make_beam(light, light_index,
+                              {o + Vec3(sx, 0, 0), o + Vec3(0, sy, 0), o + Vec3(0, 0, sz)}));
+  }
+  return beams;
+}
+
+double falloff_solid_angle(const Light& light, const ConvexPolygon& poly, const Vec3& apex) {
+  if (light.kind == LightKind::Spot) return spot_integral(light, poly, apex);
+  return solid_angle(poly, apex);
+}
+
+}  // namespace frustra

@@ -1,0 +1,150 @@
+#include "frustra/polygon.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace frustra {
+namespace {
+
+// The point where segment (p, q) crosses `plane`, built the same way whichever
+// order p and q come in: sort them, then interpolate by the signed distances of
+// the plane's double normal. Rounded, as every construction here is; the
+// decision that the edge crosses was exact.
+Vec3 crossing(Vec3 p, Vec3 q, const PointPlane& plane) {
+  if (lex_less(q, p)) std::swap(p, q);
+  const Vec3 n = glm::cross(plane.b - plane.a, plane.c - plane.a);
+  const double dp = glm::dot(n, p - plane.a);
+  const double dq = glm::dot(n, q - plane.a);
+  const double t = dp / (dp - dq);
+  // The exact decision says the crossing lies strictly inside the segment; keep
+  // the rounded parameter inside too.
+  if (!(t > 0.0)) return p;
+  if (!(t < 1.0)) return q;
+  return p + (q - p) * t;
+}
+
+}  // namespace
+
+Bounds3 ConvexPolygon::bounds() const {
+  Bounds3 b;
+  for (const Vec3& p : v) b.extend(p);
+  return b;
+}
+
+Vec3 ConvexPolygon::centroid() const {
+  Vec3 c(0.0);
+  for (const Vec3& p : v) c += p;
+  return v.empty() ? c : c / double(v.size());
+}
+
+void split(const ConvexPolygon& poly, const PointPlane& plane, ConvexPolygon* positive,
+           ConvexPolygon* negative) {
+  const std::size_t n = poly.v.size();
+  if (positive) positive->v.clear();
+  if (negative) negative->v.clear();
+  if (n == 0) return;
+  std::vector<Sign> side(n);
+  bool any_pos = false, any_neg = false;
+  for (std::size_t i = 0; i < n; ++i) {
+    side[i] = plane.side(poly.v[i]);
+    any_pos |= side[i] == Sign::Positive;
+    any_neg |= side[i] == Sign::Negative;
+  }
+  // Wholly on one side (vertices on the plane do not cut it).
+  if (!any_neg) {
+    if (positive) *positive = poly;
+    return;
+  }
+  if (!any_pos) {
+    if (negative) *negative = poly;
+    return;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t j = (i + 1) % n;
+    const Vec3& p = poly.v[i];
+    if (side[i] != Sign::Negative && positive) positive->v.push_back(p);
+    if (side[i] != Sign::Positive && negative) negative->v.push_back(p);
+    if ((side[i] == Sign::Positive && side[j] == Sign::Negative) ||
+        (side[i] == Sign::Negative && side[j] == Sign::Positive)) {
+      const Vec3 x = crossing(p, poly.v[j], plane);
+      if (positive) positive->v.push_back(x);
+      if (negative) negative->v.push_back(x);
+    }
+  }
+}
+
+ConvexPolygon clip(const ConvexPolygon& poly, const PointPlane& plane) {
+  ConvexPolygon out;
+  split(poly, plane, &out, nullptr);
+  return out;
+}
+
+void normalise_against(ConvexPolygon& poly, const Vec3& apex) {
+  auto& v = poly.v;
+  std::size_t w = 0;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (w > 0 && v[i] == v[w - 1]) continue;
+    v[w++] = v[i];
+  }
+  v.resize(w);
+  while (v.size() > 1 && v.front() == v.back()) v.pop_back();
+  if (v.size() < 3) {
+    v.clear();
+    return;
+  }
+  for (std::size_t i = 1; i + 1 < v.size(); ++i)
+    if (orient3d(apex, v[0], v[i], v[i + 1]) != Sign::Zero) return;
+  v.clear();
+}
+
+void orient_positive(ConvexPolygon& poly, const Vec3& apex) {
+  for (std::size_t i = 1; i + 1 < poly.v.size(); ++i) {
+    const Sign s = orient3d(apex, poly.v[0], poly.v[i], poly.v[i + 1]);
+    if (s == Sign::Zero) continue;
+    if (s == Sign::Negative) std::reverse(poly.v.begin(), poly.v.end());
+    return;
+  }
+}
+
+bool cone_contains(const ConvexPolygon& poly, const Vec3& apex, const Vec3& x) {
+  const std::size_t n = poly.v.size();
+  for (std::size_t i = 0; i < n; ++i)
+    if (orient3d(apex, poly.v[i], poly.v[(i + 1) % n], x) == Sign::Negative) return false;
+  return n >= 3;
+}
+
+bool cone_contains_half_open(const ConvexPolygon& poly, const Vec3& apex, const Vec3& x) {
+  const std::size_t n = poly.v.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3& a = poly.v[i];
+    const Vec3& b = poly.v[(i + 1) % n];
+    const Sign s = orient3d(apex, a, b, x);
+    if (s == Sign::Negative || (s == Sign::Zero && !lex_less(a, b))) return false;
+  }
+  return n >= 3;
+}
+
+double solid_angle(const Vec3& apex, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 r1 = a - apex, r2 = b - apex, r3 = c - apex;
+  const double l1 = glm::length(r1), l2 = glm::length(r2), l3 = glm::length(r3);
+  const double num = glm::dot(r1, glm::cross(r2, r3));
+  const double den = l1 * l2 * l3 + glm::dot(r1, r2) * l3 + glm::dot(r1, r3) * l2 +
+                     glm::dot(r2, r3) * l1;
+  return std::abs(2.0 * std::atan2(num, den));
+}
+
+double solid_angle(const ConvexPolygon& poly, const Vec3& apex) {
+  double s = 0.0;
+  for (std::size_t i = 1; i + 1 < poly.v.size(); ++i)
+    s += solid_angle(apex, poly.v[0], poly.v[i], poly.v[i + 1]);
+  return s;
+}
+
+double area(const ConvexPolygon& poly) {
+  Vec3 s(0.0);
+  for (std::size_t i = 1; i + 1 < poly.v.size(); ++i)
+    s += glm::cross(poly.v[i] - poly.v[0], poly.v[i + 1] - poly.v[0]);
+  return 0.5 * glm::length(s);
+}
+
+}  // namespace frustra

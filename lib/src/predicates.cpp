@@ -1,0 +1,85 @@
+// The only translation unit that includes CGAL's kernel. A static floating-point
+// filter (Shewchuk's error bounds for orient2d/orient3d, "Adaptive Precision
+// Floating-Point Arithmetic and Fast Robust Geometric Predicates", 1997) answers
+// the easy cases inline; whatever it cannot certify goes to CGAL's Epick
+// predicate, which is exact. The filter failures are counted: they mark the
+// degenerate and near-degenerate configurations of a scene.
+#include "frustra/predicates.h"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
+#include <cmath>
+
+namespace frustra {
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+
+// Half an ulp of 1.0, Shewchuk's "epsilon".
+constexpr double kEps = 1.1102230246251565e-16;
+constexpr double kO3dBound = (7.0 + 56.0 * kEps) * kEps;
+constexpr double kO2dBound = (3.0 + 16.0 * kEps) * kEps;
+// Below this magnitude products may underflow and the bound is void.
+constexpr double kUnderflowGuard = 1e-250;
+
+Sign from_cgal(CGAL::Sign s) {
+  return s == CGAL::POSITIVE ? Sign::Positive : s == CGAL::NEGATIVE ? Sign::Negative : Sign::Zero;
+}
+
+Sign counted(Sign s) {
+  if (s == Sign::Zero) ++predicate_stats().zero_results;
+  return s;
+}
+
+}  // namespace
+
+PredicateStats& predicate_stats() {
+  thread_local PredicateStats stats;
+  return stats;
+}
+
+Sign orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  ++predicate_stats().calls;
+  // CGAL's orientation(a, b, c, d) = sign det(b - a, c - a, d - a) = -sign det(a - d, b - d, c - d).
+  const double adx = a.x - d.x, ady = a.y - d.y, adz = a.z - d.z;
+  const double bdx = b.x - d.x, bdy = b.y - d.y, bdz = b.z - d.z;
+  const double cdx = c.x - d.x, cdy = c.y - d.y, cdz = c.z - d.z;
+  const double bdxcdy = bdx * cdy, cdxbdy = cdx * bdy;
+  const double cdxady = cdx * ady, adxcdy = adx * cdy;
+  const double adxbdy = adx * bdy, bdxady = bdx * ady;
+  const double det = adz * (bdxcdy - cdxbdy) + bdz * (cdxady - adxcdy) + cdz * (adxbdy - bdxady);
+  const double permanent = (std::abs(bdxcdy) + std::abs(cdxbdy)) * std::abs(adz) +
+                           (std::abs(cdxady) + std::abs(adxcdy)) * std::abs(bdz) +
+                           (std::abs(adxbdy) + std::abs(bdxady)) * std::abs(cdz);
+  const double bound = kO3dBound * permanent;
+  if (std::isfinite(det) && permanent > kUnderflowGuard) {
+    if (det > bound) return Sign::Negative;
+    if (-det > bound) return Sign::Positive;
+  }
+  ++predicate_stats().filter_failures;
+  return counted(from_cgal(CGAL::orientation(K::Point_3(a.x, a.y, a.z), K::Point_3(b.x, b.y, b.z),
+                                             K::Point_3(c.x, c.y, c.z), K::Point_3(d.x, d.y, d.z))));
+}
+
+Sign orient2d(double ax, double ay, double bx, double by, double cx, double cy) {
+  ++predicate_stats().calls;
+  const double detleft = (ax - cx) * (by - cy);
+  const double detright = (ay - cy) * (bx - cx);
+  const double det = detleft - detright;
+  const double bound = kO2dBound * (std::abs(detleft) + std::abs(detright));
+  if (std::isfinite(det) && std::abs(detleft) + std::abs(detright) > kUnderflowGuard) {
+    if (det > bound) return Sign::Positive;
+    if (-det > bound) return Sign::Negative;
+  }
+  ++predicate_stats().filter_failures;
+  return counted(from_cgal(
+      CGAL::orientation(K::Point_2(ax, ay), K::Point_2(bx, by), K::Point_2(cx, cy))));
+}
+
+bool collinear(const Vec3& a, const Vec3& b, const Vec3& c) {
+  ++predicate_stats().calls;
+  return CGAL::collinear(K::Point_3(a.x, a.y, a.z), K::Point_3(b.x, b.y, b.z),
+                         K::Point_3(c.x, c.y, c.z));
+}
+
+}  // namespace frustra

@@ -1,0 +1,56 @@
+#include "frustra/scene.h"
+
+#include "frustra/errors.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace frustra {
+namespace {
+
+// glTF's spot falloff (KHR_lights_punctual, "Inner and Outer Cone Angles"):
+// f(c) = clamp((c - cos_outer) / max(1e-3, cos_inner - cos_outer), 0, 1)^2,
+// with c the cosine of the angle from the axis. The 1e-3 is glTF's own guard.
+constexpr double kMinConeCosineGap = 1e-3;
+
+}  // namespace
+
+double Light::falloff(const Vec3& unit_dir) const {
+  if (kind != LightKind::Spot) return 1.0;
+  const double co = std::cos(outer_cone), ci = std::cos(inner_cone);
+  const double scale = 1.0 / std::max(kMinConeCosineGap, ci - co);
+  const double t = std::clamp((glm::dot(unit_dir, direction) - co) * scale, 0.0, 1.0);
+  return t * t;
+}
+
+Spectrum Light::flux() const {
+  switch (kind) {
+    case LightKind::Point:
+      return intensity * (4.0 * kPi);
+    case LightKind::Spot: {
+      // 2 pi times the integral of f over c in [cos_outer, 1].
+      const double co = std::cos(outer_cone), ci = std::cos(inner_cone);
+      const double s = std::max(kMinConeCosineGap, ci - co);
+      const double cs = std::min(1.0, co + s);
+      const double h = (cs - co) * (cs - co) * (cs - co) / (3.0 * s * s) + (1.0 - cs);
+      return intensity * (2.0 * kPi * h);
+    }
+    case LightKind::Directional:
+      break;
+  }
+  return Spectrum(0.0);  // a directional light's flux depends on the area it covers
+}
+
+void Scene::finalise() { bvh.build(triangles); }
+
+const Camera& Scene::camera(const std::string& name) const {
+  if (cameras.empty()) throw SceneError(source + ": the scene has no perspective camera to render from");
+  if (name.empty()) return cameras.front();
+  for (const Camera& c : cameras)
+    if (c.name == name) return c;
+  std::string known;
+  for (const Camera& c : cameras) known += (known.empty() ? "" : ", ") + ("'" + c.name + "'");
+  throw SceneError(source + ": no camera named '" + name + "' (cameras: " + known + ")");
+}
+
+}  // namespace frustra

@@ -1,0 +1,186 @@
+// Visibility inside a beam without a global depth sort.
+//
+// A point of triangle B inside the beam is visible unless some triangle A in
+// front of it covers it. For one pair (A, B) the depth order over their overlap
+// is decided from the input triangles by exact side-of-plane tests:
+//   - A and B coplanar: a tie, broken by triangle index (the lower one is seen);
+//   - A wholly on the apex side of B's plane, or B wholly beyond A's plane: A is
+//     in front, so B loses the cone of A;
+//   - the opposite cases: B is in front, A does not affect it;
+//   - both straddle the other's plane (interpenetrating or cyclic overlaps): B's
+//     piece is split by A's plane, the near half kept and the far half losing A.
+// Because each pair is judged on its own, cycles of overlap need no special
+// case, and the order in which A's are applied does not matter. The escaped part
+// is the beam's base minus every candidate's cone.
+#include "frustra/splitter.h"
+
+#include "frustra/bvh.h"
+
+#include <array>
+
+namespace frustra {
+namespace {
+
+// A candidate triangle prepared for one beam.
+struct Candidate {
+  int index;
+  const Triangle* tri;
+  std::array<PointPlane, 3> cone;  // side planes of its cone, inside positive
+  Sign apex_side;                  // side of the triangle's plane the apex is on
+  ConvexPolygon clipped;           // the triangle clipped to the beam
+};
+
+// Side of p relative to the triangle's plane, measured so that Positive is the
+// apex's side.
+Sign side_towards_apex(const Candidate& c, const Vec3& p) {
+  const Sign s = orient3d(c.tri->v[0], c.tri->v[1], c.tri->v[2], p);
+  return c.apex_side == Sign::Positive ? s : -s;
+}
+
+// How the vertices of `t` lie relative to `c`'s plane, apex side positive.
+struct SideCount {
+  bool pos = false, neg = false;
+};
+SideCount sides_of(const Candidate& c, const Triangle& t) {
+  SideCount s;
+  for (const Vec3& p : t.v) {
+    const Sign x = side_towards_apex(c, p);
+    s.pos |= x == Sign::Positive;
+    s.neg |= x == Sign::Negative;
+  }
+  return s;
+}
+
+// Removes the cone of `occluder` from `piece`; the parts outside it are appended
+// to `out`.
+void subtract_cone(const ConvexPolygon& piece, const Candidate& occluder, const Vec3& apex,
+                   std::vector<ConvexPolygon>& out) {
+  ConvexPolygon inside = piece, in_part, out_part;
+  for (const PointPlane& plane : occluder.cone) {
+    split(inside, plane, &in_part, &out_part);
+    normalise_against(out_part, apex);
+    if (!out_part.empty()) out.push_back(std::move(out_part));
+    normalise_against(in_part, apex);
+    if (in_part.empty()) return;
+    inside = std::move(in_part);
+  }
+}
+
+enum class Order { AInFront, BInFront, Split };
+
+// Depth order of candidates a and b over their common part, from the input
+// triangles alone (so every piece of b gets the same answer).
+Order depth_order(const Candidate& a, const Candidate& b) {
+  const SideCount a_vs_b = sides_of(b, *a.tri);
+  if (!a_vs_b.pos && !a_vs_b.neg) return a.index < b.index ? Order::AInFront : Order::BInFront;
+  if (!a_vs_b.neg) return Order::AInFront;
+  if (!a_vs_b.pos) return Order::BInFront;
+  const SideCount b_vs_a = sides_of(a, *b.tri);
+  if (!b_vs_a.pos) return Order::AInFront;
+  if (!b_vs_a.neg) return Order::BInFront;
+  return Order::Split;
+}
+
+// Whether `piece` and the cone of `a` can overlap: false when the piece lies
+// wholly outside one of the cone's planes.
+bool may_overlap(const ConvexPolygon& piece, const Candidate& a) {
+  for (const PointPlane& plane : a.cone) {
+    bool all_out = true;
+    for (const Vec3& p : piece.v) {
+      if (plane.side(p) != Sign::Negative) {
+        all_out = false;
+        break;
+      }
+    }
+    if (all_out) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+void beam_candidates(const Bvh& bvh, const Beam& beam, std::vector<int>& out) {
+  std::vector<PointPlane> planes;
+  planes.reserve(beam.sides());
+  for (std::size_t i = 0; i < beam.sides(); ++i) planes.push_back(beam.side(i));
+  bvh.query_region(planes, out);
+}
+
+SplitResult split_beam(std::span<const Triangle> triangles, std::span<const int> candidate_ids,
+                       const Beam& beam) {
+  SplitResult result;
+  result.candidates = candidate_ids.size();
+  const Vec3& apex = beam.apex;
+
+  std::vector<Candidate> cands;
+  cands.reserve(candidate_ids.size());
+  for (int index : candidate_ids) {
+    const Triangle& t = triangles[index];
+    // Seen edge-on from the apex (the apex in its plane): it covers no solid
+    // angle and hides nothing.
+    const Sign s = orient3d(apex, t.v[0], t.v[1], t.v[2]);
+    if (s == Sign::Zero) continue;
+    // orient3d(v0, v1, v2, apex) is an odd permutation of s.
+    Candidate c{index, &t, {}, -s, {}};
+    for (int i = 0; i < 3; ++i) {
+      const PointPlane p{apex, t.v[i], t.v[(i + 1) % 3]};
+      c.cone[i] = s == Sign::Positive ? p : p.flipped();
+    }
+    c.clipped.v.assign(t.v, t.v + 3);
+    for (std::size_t i = 0; i < beam.sides() && !c.clipped.empty(); ++i)
+      c.clipped = clip(c.clipped, beam.side(i));
+    normalise_against(c.clipped, apex);
+    cands.push_back(std::move(c));
+  }
+
+  // Escaped part: the beam's base minus every candidate's cone.
+  std::vector<ConvexPolygon> pieces{beam.base()}, next;
+  for (const Candidate& a : cands) {
+    if (a.clipped.empty()) continue;
+    next.clear();
+    for (const ConvexPolygon& piece : pieces) {
+      if (may_overlap(piece, a)) subtract_cone(piece, a, apex, next);
+      else next.push_back(piece);
+    }
+    pieces.swap(next);
+  }
+  result.escaped = std::move(pieces);
+
+  // Visible fragments.
+  ConvexPolygon near_half, far_half;
+  for (const Candidate& b : cands) {
+    if (b.clipped.empty()) continue;
+    pieces.assign(1, b.clipped);
+    for (const Candidate& a : cands) {
+      if (&a == &b || a.clipped.empty() || pieces.empty()) continue;
+      const Order order = depth_order(a, b);
+      if (order == Order::BInFront) continue;
+      next.clear();
+      for (const ConvexPolygon& piece : pieces) {
+        if (!may_overlap(piece, a)) {
+          next.push_back(piece);
+          continue;
+        }
+        if (order == Order::AInFront) {
+          subtract_cone(piece, a, apex, next);
+          continue;
+        }
+        // Split by a's plane, oriented so that the apex side is positive.
+        PointPlane plane{a.tri->v[0], a.tri->v[1], a.tri->v[2]};
+        if (a.apex_side == Sign::Negative) plane = plane.flipped();
+        split(piece, plane, &near_half, &far_half);
+        normalise_against(near_half, apex);
+        normalise_against(far_half, apex);
+        if (!near_half.empty()) next.push_back(near_half);
+        if (!far_half.empty()) subtract_cone(far_half, a, apex, next);
+      }
+      pieces.swap(next);
+    }
+    const bool front = b.apex_side == Sign::Positive;
+    for (ConvexPolygon& piece : pieces)
+      result.fragments.push_back({b.index, std::move(piece), front});
+  }
+  return result;
+}
+
+}  // namespace frustra
