@@ -1,1 +1,48 @@
-add_test(NAME placeholder COMMAND true)
+find_package(GTest CONFIG REQUIRED)
+include(GoogleTest)
+
+add_executable(frustra_tests
+  predicates_test.cpp
+  polygon_test.cpp
+  splitter_test.cpp
+  lights_test.cpp
+  loader_test.cpp
+  render_test.cpp
+  ledger_test.cpp)
+find_package(nlohmann_json CONFIG REQUIRED)
+target_link_libraries(frustra_tests PRIVATE frustra::frustra GTest::gtest_main nlohmann_json::nlohmann_json)
+target_include_directories(frustra_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(frustra_tests PRIVATE -Wall -Wextra)
+target_compile_definitions(frustra_tests PRIVATE FRUSTRA_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+  FRUSTRA_RENDER_BIN="$<TARGET_FILE:frustra-render>")
+gtest_discover_tests(frustra_tests DISCOVERY_TIMEOUT 60)
+
+# The app on bad input: each case must exit non-zero (not by a signal) with a
+# message naming the problem.
+set(BAD ${PROJECT_SOURCE_DIR}/data/bad)
+set(CHECK ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.sh)
+set(RENDER $<TARGET_FILE:frustra-render>)
+function(bad_input name pattern)
+  add_test(NAME app.bad_input.${name} COMMAND bash ${CHECK} "${pattern}" ${RENDER} ${ARGN})
+endfunction()
+set(OUT ${CMAKE_CURRENT_BINARY_DIR}/bad_out.exr)
+bad_input(missing_file "no such file" ${BAD}/does_not_exist.gltf -o ${OUT})
+bad_input(directory "is a directory" ${BAD} -o ${OUT})
+bad_input(not_json "not a valid glTF file" ${BAD}/not_json.gltf -o ${OUT})
+bad_input(truncated_glb "not a valid glTF file" ${BAD}/truncated.glb -o ${OUT})
+bad_input(buffer_out_of_range "bufferViews\\[0\\]: bytes .* lie outside buffer 0" ${BAD}/buffer_out_of_range.gltf -o ${OUT})
+bad_input(accessor_out_of_range "accessors\\[0\\]: 4 elements from byte 0 do not fit" ${BAD}/accessor_out_of_range.gltf -o ${OUT})
+bad_input(index_out_of_range "meshes\\[0\\].primitives\\[0\\]: index 7 out of range \\(4 vertices\\)" ${BAD}/index_out_of_range.gltf -o ${OUT})
+bad_input(nan_coordinate "POSITION: vertex 2 is NaN or infinite" ${BAD}/nan_coordinate.gltf -o ${OUT})
+bad_input(huge_coordinate "exceeds 1e\\+15 in magnitude" ${BAD}/huge_coordinate.gltf -o ${OUT})
+bad_input(required_extension "extension 'KHR_draco_mesh_compression' is required" ${BAD}/required_extension.gltf -o ${OUT})
+bad_input(no_light "has no light" ${BAD}/no_light.gltf -o ${OUT})
+bad_input(negative_light "intensity must be a finite, non-negative number" ${BAD}/negative_light.gltf -o ${OUT})
+bad_input(no_camera "has no perspective camera" ${BAD}/no_camera.gltf -o ${OUT})
+bad_input(unknown_camera "no camera named 'nope'" ${PROJECT_SOURCE_DIR}/data/refs/s1_plane_point.gltf -o ${OUT} --camera nope)
+bad_input(node_cycle "the node hierarchy has a cycle" ${BAD}/node_cycle.gltf -o ${OUT})
+bad_input(bad_light_units "light-units" ${PROJECT_SOURCE_DIR}/data/refs/s1_plane_point.gltf -o ${OUT} --light-units lumens)
+bad_input(bad_width "width" ${PROJECT_SOURCE_DIR}/data/refs/s1_plane_point.gltf -o ${OUT} --width abc)
+bad_input(zero_spp "spp" ${PROJECT_SOURCE_DIR}/data/refs/s1_plane_point.gltf -o ${OUT} --spp 0)
+bad_input(missing_output "output" ${PROJECT_SOURCE_DIR}/data/refs/s1_plane_point.gltf)
+bad_input(unwritable_output "cannot write" ${PROJECT_SOURCE_DIR}/data/refs/s1_plane_point.gltf -o /nonexistent/dir/x.exr)

@@ -283,7 +283,10 @@ void Loader::load_materials() {
       mat.thin_walled = !volume;
     } else if (metallic >= 1.0 && transmission == 0.0 && roughness <= kSmoothRoughness) {
       mat.kind = MaterialKind::Mirror;
-    } else if (metallic >= 1.0 || transmission > 0.0) {
+    } else if ((metallic >= 1.0 && roughness < 1.0) || transmission > 0.0) {
+      // glTF's default material is a fully rough metal: plain diffuse, no warning.
+      // A metal made smoother than that, or any transmission, was meant to be
+      // specular and cannot be rendered so.
       warn(element + " ('" + mat.name + "'): rough or partial metal/glass (roughness " +
            std::to_string(roughness) + ") is rendered as diffuse");
     }

@@ -85,10 +85,20 @@ struct SpotProfile {
 // reduces it to k * integral of g(a . omega(s)) ds with a constant k. Each arc is
 // cut where f has kinks and integrated by Gauss-Legendre, which is then exact
 // to rounding for these smooth pieces.
-double spot_integral(const Light& light, const ConvexPolygon& poly, const Vec3& apex) {
+//
+// The potential G vanishes on the axis and is singular only opposite it, so the
+// polygon is first clipped to the hemisphere about the axis. f is zero outside
+// it (the outer cone is at most pi/2), so the clip changes no light, and it
+// keeps the antipode, where the formula would break down, out of the polygon.
+double spot_integral(const Light& light, const ConvexPolygon& whole, const Vec3& apex) {
   static const GaussLegendre<20> gl;
   const SpotProfile prof(light);
   const Vec3& a = light.direction;
+  Vec3 fu, fv;
+  frame(a, fu, fv);
+  PointPlane hemisphere{apex, apex + fu, apex + fv};
+  if (glm::dot(glm::cross(fu, fv), a) < 0.0) hemisphere = hemisphere.flipped();
+  const ConvexPolygon poly = clip(whole, hemisphere);
   double total = 0.0;
   for (std::size_t i = 0; i < poly.v.size(); ++i) {
     const Vec3 u = glm::normalize(poly.v[i] - apex);

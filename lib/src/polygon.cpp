@@ -81,20 +81,22 @@ ConvexPolygon clip(const ConvexPolygon& poly, const PointPlane& plane) {
 
 void normalise_against(ConvexPolygon& poly, const Vec3& apex) {
   auto& v = poly.v;
-  std::size_t w = 0;
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    if (w > 0 && v[i] == v[w - 1]) continue;
-    v[w++] = v[i];
+  // Removing a vertex can make its neighbours' corner degenerate in turn, so
+  // sweep until a pass removes nothing.
+  for (bool changed = true; changed && v.size() >= 3;) {
+    changed = false;
+    for (std::size_t i = 0; i < v.size() && v.size() >= 3;) {
+      const Vec3& prev = v[(i + v.size() - 1) % v.size()];
+      const Vec3& next = v[(i + 1) % v.size()];
+      if (v[i] == prev || orient3d(apex, prev, v[i], next) != Sign::Positive) {
+        v.erase(v.begin() + std::ptrdiff_t(i));
+        changed = true;
+      } else {
+        ++i;
+      }
+    }
   }
-  v.resize(w);
-  while (v.size() > 1 && v.front() == v.back()) v.pop_back();
-  if (v.size() < 3) {
-    v.clear();
-    return;
-  }
-  for (std::size_t i = 1; i + 1 < v.size(); ++i)
-    if (orient3d(apex, v[0], v[i], v[i + 1]) != Sign::Zero) return;
-  v.clear();
+  if (v.size() < 3) v.clear();
 }
 
 void orient_positive(ConvexPolygon& poly, const Vec3& apex) {
@@ -127,7 +129,9 @@ bool cone_contains_half_open(const ConvexPolygon& poly, const Vec3& apex, const 
 double solid_angle(const Vec3& apex, const Vec3& a, const Vec3& b, const Vec3& c) {
   const Vec3 r1 = a - apex, r2 = b - apex, r3 = c - apex;
   const double l1 = glm::length(r1), l2 = glm::length(r2), l3 = glm::length(r3);
-  const double num = glm::dot(r1, glm::cross(r2, r3));
+  // r1 . (r2 x r3) = r1 . ((b - a) x (c - a)): the edge form avoids the
+  // cancellation of nearly parallel long vectors for small, distant polygons.
+  const double num = glm::dot(r1, glm::cross(b - a, c - a));
   const double den = l1 * l2 * l3 + glm::dot(r1, r2) * l3 + glm::dot(r1, r3) * l2 +
                      glm::dot(r2, r3) * l1;
   return std::abs(2.0 * std::atan2(num, den));

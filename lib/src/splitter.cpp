@@ -66,13 +66,54 @@ void subtract_cone(const ConvexPolygon& piece, const Candidate& occluder, const 
   }
 }
 
-enum class Order { AInFront, BInFront, Split };
+enum class Order { Disjoint, AInFront, BInFront, Split };
+
+// Whether one of a's cone planes has all of b on its closed outer side: then
+// the two cones share no interior direction (neighbours across an edge, seen
+// from the apex). Exact, on input points.
+bool cones_disjoint(const Candidate& a, const Candidate& b) {
+  for (const PointPlane& plane : a.cone) {
+    bool outside = true;
+    for (const Vec3& p : b.tri->v) outside = outside && plane.side(p) != Sign::Positive;
+    if (outside) return true;
+  }
+  return false;
+}
+
+// Two coplanar triangles overlap in their interiors unless an edge line of one
+// separates them (the separating axis theorem for convex polygons), tested in
+// the coordinate plane onto which their plane projects one to one.
+bool coplanar_disjoint(const Triangle& a, const Triangle& b) {
+  const Vec3 n = glm::abs(a.normal());
+  const int drop = n.x >= n.y && n.x >= n.z ? 0 : (n.y >= n.z ? 1 : 2);
+  const int u = (drop + 1) % 3, w = (drop + 2) % 3;
+  auto separated_by = [&](const Triangle& s, const Triangle& t) {
+    for (int i = 0; i < 3; ++i) {
+      const Vec3 &p = s.v[i], &q = s.v[(i + 1) % 3], &r = s.v[(i + 2) % 3];
+      const Sign own = orient2d(p[u], p[w], q[u], q[w], r[u], r[w]);
+      bool all_out = true;
+      for (const Vec3& x : t.v) {
+        const Sign sx = orient2d(p[u], p[w], q[u], q[w], x[u], x[w]);
+        all_out = all_out && (sx == Sign::Zero || sx == -own);
+      }
+      if (all_out) return true;
+    }
+    return false;
+  };
+  return separated_by(a, b) || separated_by(b, a);
+}
 
 // Depth order of candidates a and b over their common part, from the input
-// triangles alone (so every piece of b gets the same answer).
+// triangles alone (so every piece of b gets the same answer). Pairs that cannot
+// overlap are told apart first: splitting by a plane they merely touch would
+// only cut rounding-sized slivers.
 Order depth_order(const Candidate& a, const Candidate& b) {
+  if (cones_disjoint(a, b) || cones_disjoint(b, a)) return Order::Disjoint;
   const SideCount a_vs_b = sides_of(b, *a.tri);
-  if (!a_vs_b.pos && !a_vs_b.neg) return a.index < b.index ? Order::AInFront : Order::BInFront;
+  if (!a_vs_b.pos && !a_vs_b.neg) {
+    if (coplanar_disjoint(*a.tri, *b.tri)) return Order::Disjoint;
+    return a.index < b.index ? Order::AInFront : Order::BInFront;
+  }
   if (!a_vs_b.neg) return Order::AInFront;
   if (!a_vs_b.pos) return Order::BInFront;
   const SideCount b_vs_a = sides_of(a, *b.tri);
@@ -127,6 +168,7 @@ SplitResult split_beam(std::span<const Triangle> triangles, std::span<const int>
       c.cone[i] = s == Sign::Positive ? p : p.flipped();
     }
     c.clipped.v.assign(t.v, t.v + 3);
+    if (s == Sign::Negative) std::swap(c.clipped.v[1], c.clipped.v[2]);  // positively oriented
     for (std::size_t i = 0; i < beam.sides() && !c.clipped.empty(); ++i)
       c.clipped = clip(c.clipped, beam.side(i));
     normalise_against(c.clipped, apex);
@@ -135,6 +177,7 @@ SplitResult split_beam(std::span<const Triangle> triangles, std::span<const int>
 
   // Escaped part: the beam's base minus every candidate's cone.
   std::vector<ConvexPolygon> pieces{beam.base()}, next;
+  normalise_against(pieces[0], apex);
   for (const Candidate& a : cands) {
     if (a.clipped.empty()) continue;
     next.clear();
@@ -154,7 +197,7 @@ SplitResult split_beam(std::span<const Triangle> triangles, std::span<const int>
     for (const Candidate& a : cands) {
       if (&a == &b || a.clipped.empty() || pieces.empty()) continue;
       const Order order = depth_order(a, b);
-      if (order == Order::BInFront) continue;
+      if (order == Order::BInFront || order == Order::Disjoint) continue;
       next.clear();
       for (const ConvexPolygon& piece : pieces) {
         if (!may_overlap(piece, a)) {

@@ -101,7 +101,7 @@ class LightPass {
       beam_flux += sum(f);
     }
     // Fragments of one triangle in one beam form one footprint.
-    Footprint* current = nullptr;
+    std::size_t current = out.footprints.size();  // index: push_back moves the vector
     for (Fragment& frag : split.fragments) {
       const Spectrum flux = beam.intensity * falloff_solid_angle(light, frag.polygon, beam.apex);
       beam_flux += sum(flux);
@@ -117,7 +117,8 @@ class LightPass {
         continue;
       }
       out.ledger.deposited += flux;
-      if (!current || current->triangle != frag.triangle || current->front != frag.front) {
+      if (current == out.footprints.size() || out.footprints[current].triangle != frag.triangle ||
+          out.footprints[current].front != frag.front) {
         Footprint f;
         f.triangle = frag.triangle;
         f.light = beam.light;
@@ -126,12 +127,11 @@ class LightPass {
         f.apex = beam.apex;
         f.beam_section = beam.base();
         f.intensity = beam.intensity;
+        current = out.footprints.size();
         out.footprints.push_back(std::move(f));
-        current = &out.footprints.back();
       }
-      orient_positive(frag.polygon, beam.apex);
-      current->bounds.extend(frag.polygon.bounds());
-      current->pieces.push_back(std::move(frag.polygon));
+      out.footprints[current].bounds.extend(frag.polygon.bounds());
+      out.footprints[current].pieces.push_back(std::move(frag.polygon));
     }
     if (options_.progress && total_flux > 0.0) {
       const double done = done_.fetch_add(beam_flux) + beam_flux;

@@ -40,16 +40,23 @@ void split(const ConvexPolygon& poly, const PointPlane& plane, ConvexPolygon* po
 // Keeps the part of `poly` on the positive side of `plane`.
 ConvexPolygon clip(const ConvexPolygon& poly, const PointPlane& plane);
 
-// Drops consecutive duplicate vertices and, when every vertex is collinear as
-// seen from `apex` (the polygon covers no solid angle), empties the polygon.
+// Makes a positively oriented polygon (see orient_positive) strictly convex as
+// seen from `apex`: drops repeated vertices and every vertex where the boundary
+// does not turn strictly left (collinear, or reflex by a rounding-sized step
+// between two constructed points that stand for one point). Empties it when
+// fewer than three vertices remain. Exact: after it, every side plane
+// (apex, v[i], v[i+1]) has the whole polygon on its positive side, so the cone
+// tests below are sound.
 void normalise_against(ConvexPolygon& poly, const Vec3& apex);
 
 // Reverses the polygon if needed so that, seen from `apex`, its cone is the
 // intersection of the positive sides of the planes (apex, v[i], v[i+1]).
+// Decided on the first non-degenerate corner: use it on input polygons, whose
+// corners are exact, and keep the orientation through splits.
 void orient_positive(ConvexPolygon& poly, const Vec3& apex);
 
-// Whether the ray from `apex` through x passes through the (positively
-// oriented) polygon, boundary included. Exact.
+// Whether the ray from `apex` through x passes through the polygon (positively
+// oriented and strictly convex), boundary included. Exact.
 bool cone_contains(const ConvexPolygon& poly, const Vec3& apex, const Vec3& x);
 
 // The same with a half-open rule, for polygons that tile the directions about

@@ -20,13 +20,13 @@ class Bvh;
 
 struct Fragment {
   int triangle = -1;
-  ConvexPolygon polygon;  // on the triangle's plane
+  ConvexPolygon polygon;  // on the triangle's plane; positively oriented, strictly convex
   bool front = true;      // the apex sees the triangle's front (normal) side
 };
 
 struct SplitResult {
   std::vector<Fragment> fragments;
-  std::vector<ConvexPolygon> escaped;  // on the plane of the beam's corners
+  std::vector<ConvexPolygon> escaped;  // on the plane of the beam's corners; likewise
   std::size_t candidates = 0;          // triangles the acceleration structure returned
 };
 

@@ -1,0 +1,49 @@
+#include "frustra/gltf_loader.h"
+#include "frustra/tracer.h"
+#include "support/scene_builder.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+namespace frustra {
+namespace {
+
+// Every scene the project ships (all of data/ but the deliberately broken
+// files) balances: emitted = deposited + escaped + absorbed + culled + truncated.
+TEST(Ledger, BalancesOnEveryShippedScene) {
+  int scenes = 0;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(testing::data_dir())) {
+    const auto ext = entry.path().extension();
+    if ((ext != ".gltf" && ext != ".glb") || entry.path().parent_path().filename() == "bad") continue;
+    const Scene s = load_gltf(entry.path().string());
+    const LightTransport t = trace_lights(s);
+    for (const LedgerEntry& e : t.ledger.lights) {
+      EXPECT_LE(e.rel_imbalance(), 1e-12) << entry.path() << " " << e.light;
+      EXPECT_GT(sum(e.emitted), 0.0) << entry.path() << " " << e.light;
+    }
+    EXPECT_LE(t.ledger.total().rel_imbalance(), 1e-12) << entry.path();
+    ++scenes;
+  }
+  EXPECT_GE(scenes, 7);
+}
+
+TEST(Ledger, JsonHasTotalAndPerLightEntries) {
+  Ledger l;
+  LedgerEntry a;
+  a.light = "a";
+  a.emitted = Spectrum(1.0, 2.0, 3.0);
+  a.deposited = Spectrum(0.5, 1.0, 1.5);
+  a.escaped = Spectrum(0.5, 1.0, 1.0);
+  l.lights = {a, a};
+  const auto j = nlohmann::json::parse(l.to_json());
+  EXPECT_DOUBLE_EQ(j["total"]["emitted"]["sum"].get<double>(), 12.0);
+  EXPECT_DOUBLE_EQ(j["total"]["deposited"]["g"].get<double>(), 2.0);
+  EXPECT_EQ(j["lights"].size(), 2u);
+  EXPECT_NEAR(j["lights"][1]["rel_imbalance"].get<double>(), 0.5 / 6.0, 1e-15);
+  for (const char* key : {"absorbed", "culled", "truncated"}) EXPECT_TRUE(j["total"].contains(key));
+}
+
+}  // namespace
+}  // namespace frustra

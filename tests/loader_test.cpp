@@ -1,0 +1,164 @@
+#include "frustra/errors.h"
+#include "frustra/gltf_loader.h"
+#include "support/scene_builder.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+
+namespace frustra {
+namespace {
+
+using testing::data_dir;
+
+double total_area(const Scene& s) {
+  double a = 0.0;
+  for (const Triangle& t : s.triangles) a += 0.5 * glm::length(t.normal());
+  return a;
+}
+
+bool any_warning(const Scene& s, const std::string& text) {
+  return std::any_of(s.warnings.begin(), s.warnings.end(),
+                     [&](const std::string& w) { return w.find(text) != std::string::npos; });
+}
+
+void expect_error(const std::string& file, const std::string& text) {
+  try {
+    load_gltf(data_dir() + "/bad/" + file);
+    ADD_FAILURE() << file << " loaded";
+  } catch (const SceneError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find(file), std::string::npos) << msg;  // names the file
+    EXPECT_NE(msg.find(text), std::string::npos) << msg;
+  }
+}
+
+TEST(Loader, MinimalSceneInPhotometricAndRadiometricUnits) {
+  const Scene s = load_gltf(data_dir() + "/bad/valid_minimal.gltf");
+  ASSERT_EQ(s.triangles.size(), 2u);
+  ASSERT_EQ(s.lights.size(), 1u);
+  EXPECT_DOUBLE_EQ(s.lights[0].intensity.x, 100.0 / 683.0);
+  EXPECT_EQ(s.lights[0].position, Vec3(0, 1, 0));
+  ASSERT_EQ(s.cameras.size(), 1u);
+  EXPECT_DOUBLE_EQ(s.cameras[0].aspect, 1.5);
+  EXPECT_EQ(s.cameras[0].forward, Vec3(0, 0, -1));
+  // Front side up: counter-clockwise seen from +y.
+  EXPECT_GT(s.triangles[0].normal().y, 0.0);
+  const Scene r = load_gltf(data_dir() + "/bad/valid_minimal.gltf", {LightUnits::Radiometric});
+  EXPECT_DOUBLE_EQ(r.lights[0].intensity.x, 100.0);
+}
+
+TEST(Loader, GlbMatchesGltf) {
+  const Scene s = load_gltf(data_dir() + "/loader/floor.glb");
+  ASSERT_EQ(s.triangles.size(), 2u);
+  EXPECT_DOUBLE_EQ(total_area(s), 4.0);
+  EXPECT_DOUBLE_EQ(s.lights[0].intensity.x, 1.0);
+}
+
+TEST(Loader, StripsAndFans) {
+  const Scene s = load_gltf(data_dir() + "/loader/strip_fan.gltf");
+  EXPECT_EQ(s.triangles.size(), 2u + 4u);
+  EXPECT_DOUBLE_EQ(total_area(s), 4.0);
+  for (const Triangle& t : s.triangles) EXPECT_GT(t.normal().y, 0.0) << "winding of mesh " << t.mesh;
+}
+
+TEST(Loader, NodeHierarchyAndMirroredInstances) {
+  const Scene s = load_gltf(data_dir() + "/loader/hierarchy.gltf");
+  ASSERT_EQ(s.triangles.size(), 4u);
+  // Parent: translate (10, 0, 0), rotate 90 degrees about y, scale 2; child
+  // raised 0.5: the floor lands at y = 1 with area 16.
+  Bounds3 b;
+  for (int i = 0; i < 2; ++i)
+    for (const Vec3& v : s.triangles[i].v) b.extend(v);
+  EXPECT_NEAR(b.lo.y, 1.0, 1e-12);
+  EXPECT_NEAR(b.hi.y, 1.0, 1e-12);
+  EXPECT_NEAR(b.centre().x, 10.0, 1e-12);
+  EXPECT_NEAR(total_area(s), 32.0, 1e-9);
+  for (const Triangle& t : s.triangles) EXPECT_GT(t.normal().y, 0.0);  // mirrored keeps its front up
+  // The mirrored instance, translated 3 along the parent's z, rotated onto +x by the parent.
+  Bounds3 m;
+  for (int i = 2; i < 4; ++i)
+    for (const Vec3& v : s.triangles[i].v) m.extend(v);
+  EXPECT_NEAR(m.centre().x, 16.0, 1e-12);
+}
+
+TEST(Loader, BlenderStyleFileLoads) {
+  const Scene s = load_gltf(data_dir() + "/loader/blender_like.gltf");
+  ASSERT_EQ(s.triangles.size(), 2u);
+  ASSERT_EQ(s.lights.size(), 1u);
+  EXPECT_EQ(s.lights[0].kind, LightKind::Spot);
+  EXPECT_NEAR(s.lights[0].direction.y, -1.0, 1e-12);  // rotated -90 degrees about x: -z becomes -y
+  EXPECT_DOUBLE_EQ(s.lights[0].outer_cone, 0.7);
+  EXPECT_TRUE(s.materials[0].double_sided);
+  EXPECT_FALSE(any_warning(s, "vertex normals"));  // flat normals agree with the faces
+}
+
+TEST(Loader, MaterialKindsAndDefaults) {
+  const Scene s = load_gltf(data_dir() + "/loader/materials.gltf");
+  ASSERT_EQ(s.materials.size(), 6u);
+  EXPECT_EQ(s.materials[0].kind, MaterialKind::Diffuse);
+  EXPECT_EQ(s.materials[0].base_color, Spectrum(1.0));
+  EXPECT_EQ(s.materials[1].kind, MaterialKind::Mirror);
+  EXPECT_EQ(s.materials[1].base_color, Spectrum(0.9, 0.8, 0.7));
+  EXPECT_EQ(s.materials[2].kind, MaterialKind::Glass);
+  EXPECT_DOUBLE_EQ(s.materials[2].ior, 2.0);
+  EXPECT_FALSE(s.materials[2].thin_walled);
+  EXPECT_EQ(s.materials[3].kind, MaterialKind::Glass);
+  EXPECT_TRUE(s.materials[3].thin_walled);
+  EXPECT_DOUBLE_EQ(s.materials[3].ior, 1.5);
+  EXPECT_EQ(s.materials[4].kind, MaterialKind::Diffuse);
+  EXPECT_TRUE(any_warning(s, "materials[4] ('rough_metal')"));
+  EXPECT_FALSE(any_warning(s, "materials[0]"));  // glTF's default material is plain diffuse
+  EXPECT_EQ(s.materials[5].emission, Spectrum(4.0, 2.0, 1.0));
+  EXPECT_TRUE(any_warning(s, "'KHR_materials_sheen' is ignored"));
+}
+
+TEST(Loader, DegenerateTrianglesAreCountedNotTraced) {
+  const std::string gltf = R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0,1]}],
+    "nodes":[{"mesh":0},{"translation":[0,1,0],"extensions":{"KHR_lights_punctual":{"light":0}}}],
+    "extensionsUsed":["KHR_lights_punctual"],
+    "extensions":{"KHR_lights_punctual":{"lights":[{"type":"point","intensity":1}]}},
+    "meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],
+    "accessors":[{"bufferView":0,"componentType":5126,"count":6,"type":"VEC3"}],
+    "bufferViews":[{"buffer":0,"byteLength":72}],
+    "buffers":[{"byteLength":72,"uri":"data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAAAAAAAAAAAAAIA/AACAPwAAAAAAAAAAAAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAQAAAAAAAAAAA"}]})";
+  const Scene s = load_gltf_from_memory(gltf, "degenerate.gltf", ".");
+  EXPECT_EQ(s.triangles.size(), 1u);
+  EXPECT_EQ(s.degenerate_triangles, 1u);
+  EXPECT_TRUE(any_warning(s, "1 zero-area triangles"));
+}
+
+TEST(Loader, BadInputNamesFileAndElement) {
+  expect_error("does_not_exist.gltf", "no such file");
+  expect_error("not_json.gltf", "not a valid glTF file");
+  expect_error("truncated.glb", "not a valid glTF file");
+  expect_error("buffer_out_of_range.gltf", "bufferViews[0]: bytes [0, 48) lie outside buffer 0 (40 bytes)");
+  expect_error("accessor_out_of_range.gltf", "accessors[0]: 4 elements from byte 0 do not fit in bufferView 0 (36 bytes)");
+  expect_error("index_out_of_range.gltf", "meshes[0].primitives[0]: index 7 out of range (4 vertices)");
+  expect_error("nan_coordinate.gltf", "meshes[0].primitives[0].POSITION: vertex 2 is NaN or infinite");
+  expect_error("huge_coordinate.gltf", "exceeds 1e+15 in magnitude");
+  expect_error("required_extension.gltf", "'KHR_draco_mesh_compression' is required");
+  expect_error("no_light.gltf", "has no light");
+  expect_error("negative_light.gltf", "lights[0]: intensity must be a finite, non-negative number");
+  expect_error("node_cycle.gltf", "nodes[0]: the node hierarchy has a cycle");
+  const Scene no_cam = load_gltf(data_dir() + "/bad/no_camera.gltf");  // loads: the light pass runs
+  EXPECT_THROW(no_cam.camera(), SceneError);
+}
+
+// Arbitrary bytes never crash the loader: they load or throw SceneError.
+TEST(Loader, GarbageNeverCrashes) {
+  const std::string base = R"({"asset":{"version":"2.0"},"meshes":[{"primitives":[{"attributes":{"POSITION":0},"indices":1}]}]})";
+  std::mt19937_64 rng(5);
+  for (int k = 0; k < 300; ++k) {
+    std::string bytes = base;
+    for (int m = 0; m < 3; ++m) bytes[rng() % bytes.size()] = char(rng() % 128);
+    try {
+      load_gltf_from_memory(bytes, "garbage.gltf", ".");
+    } catch (const SceneError&) {
+    }
+  }
+}
+
+}  // namespace
+}  // namespace frustra

@@ -1,0 +1,81 @@
+#include "frustra/predicates.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace frustra {
+namespace {
+
+// Kettner et al., "Classroom examples of robustness problems in geometric
+// computations" (2008): p = (0.5 + i u, 0.5 + j u) against the line through
+// (12, 12) and (24, 24). Exactly, orient2d = 12 (p.y - p.x), so the sign is
+// sign(j - i); naive double evaluation gets a large share of these wrong.
+TEST(Predicates, Orient2dClassroomExample) {
+  const double u = std::ldexp(1.0, -53);
+  int naive_wrong = 0;
+  for (int i = 0; i < 256; ++i)
+    for (int j = 0; j < 256; ++j) {
+      const double px = 0.5 + i * u, py = 0.5 + j * u;
+      const Sign expected = j > i ? Sign::Positive : j < i ? Sign::Negative : Sign::Zero;
+      ASSERT_EQ(orient2d(px, py, 12, 12, 24, 24), expected) << i << " " << j;
+      const double naive = (12 - px) * (24 - py) - (12 - py) * (24 - px);
+      const Sign ns = naive > 0 ? Sign::Positive : naive < 0 ? Sign::Negative : Sign::Zero;
+      naive_wrong += ns != expected;
+    }
+  EXPECT_GT(naive_wrong, 1000);  // why the predicates exist
+}
+
+// The same in 3D: orient3d((px, py, 0), (12, 12, 0), (24, 24, 0), (0, 0, 1))
+// equals orient2d of the first three.
+TEST(Predicates, Orient3dClassroomExample) {
+  const double u = std::ldexp(1.0, -53);
+  for (int i = 0; i < 64; ++i)
+    for (int j = 0; j < 64; ++j) {
+      const Vec3 p(0.5 + i * u, 0.5 + j * u, 0.0);
+      const Sign expected = j > i ? Sign::Positive : j < i ? Sign::Negative : Sign::Zero;
+      ASSERT_EQ(orient3d(p, {12, 12, 0}, {24, 24, 0}, {0, 0, 1}), expected) << i << " " << j;
+    }
+}
+
+TEST(Predicates, Orient3dConventionAndAntisymmetry) {
+  const Vec3 a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);
+  EXPECT_EQ(orient3d(a, b, c, {0, 0, 1}), Sign::Positive);  // along (b - a) x (c - a)
+  EXPECT_EQ(orient3d(a, b, c, {0, 0, -1}), Sign::Negative);
+  EXPECT_EQ(orient3d(a, b, c, {0.3, 0.7, 0}), Sign::Zero);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> d(-1, 1);
+  for (int k = 0; k < 10000; ++k) {
+    const Vec3 p(d(rng), d(rng), d(rng)), q(d(rng), d(rng), d(rng)), r(d(rng), d(rng), d(rng)),
+        s(d(rng), d(rng), d(rng));
+    const Sign o = orient3d(p, q, r, s);
+    ASSERT_EQ(orient3d(q, p, r, s), -o);
+    ASSERT_EQ(orient3d(p, q, s, r), -o);
+    ASSERT_EQ(orient3d(q, r, s, p), -o);  // a 4-cycle is odd
+  }
+}
+
+// Points exactly coplanar in binary (dyadic combinations of dyadic points far
+// from the origin) must give exactly zero, and the filter must hand them on.
+TEST(Predicates, ExactlyCoplanarIsZero) {
+  std::mt19937_64 rng(11);
+  std::uniform_int_distribution<int> n(-1000, 1000);
+  const std::uint64_t failures_before = predicate_stats().filter_failures;
+  for (int k = 0; k < 2000; ++k) {
+    const Vec3 o(1e3 + n(rng) / 64.0, 2e3 + n(rng) / 64.0, 3e3 + n(rng) / 64.0);
+    const Vec3 e1(n(rng) / 8.0, n(rng) / 8.0, n(rng) / 8.0), e2(n(rng) / 8.0, n(rng) / 8.0, n(rng) / 8.0);
+    const double s = n(rng) / 16.0, t = n(rng) / 16.0;
+    ASSERT_EQ(orient3d(o, o + e1, o + e2, o + e1 * s + e2 * t), Sign::Zero);
+  }
+  EXPECT_GE(predicate_stats().filter_failures - failures_before, 1900u);
+}
+
+TEST(Predicates, Collinear) {
+  EXPECT_TRUE(collinear({0, 0, 0}, {1, 1, 1}, {3, 3, 3}));
+  EXPECT_FALSE(collinear({0, 0, 0}, {1, 1, 1}, {3, 3, 3.0000000000001}));
+  EXPECT_TRUE(collinear({0, 0, 0}, {0, 0, 0}, {1, 2, 3}));
+}
+
+}  // namespace
+}  // namespace frustra

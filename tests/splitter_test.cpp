@@ -1,0 +1,240 @@
+#include "frustra/bvh.h"
+#include "frustra/splitter.h"
+#include "frustra/tracer.h"
+#include "support/scene_builder.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <algorithm>
+#include <random>
+
+namespace frustra {
+namespace {
+
+using testing::add_material;
+using testing::add_point_light;
+using testing::add_quad;
+
+// Smallest angle of the triangle abc.
+double min_angle(const std::vector<Vec3>& c) {
+  double m = kPi;
+  for (int i = 0; i < 3; ++i) {
+    const Vec3 u = glm::normalize(c[(i + 1) % 3] - c[i]), v = glm::normalize(c[(i + 2) % 3] - c[i]);
+    m = std::min(m, std::acos(std::clamp(glm::dot(u, v), -1.0, 1.0)));
+  }
+  return m;
+}
+
+// A random beam of reasonable shape, as frustra's beams are (quartered octants).
+// Needles are left out on purpose: with rounded vertices, the solid angle of a
+// region of width w is known only to about 1e-16 |x| / w relative, so a needle
+// of aspect ratio 1e5 cannot balance to 1e-12 whatever the topology does.
+Beam random_beam(std::mt19937_64& rng, bool on_grid) {
+  std::uniform_real_distribution<double> d(-1, 1);
+  auto coord = [&] { return on_grid ? std::round(d(rng) * 4) / 4 : d(rng); };
+  Beam b;
+  b.apex = {coord(), 2.0 + coord(), coord()};
+  // A cone pointing roughly down (-y), narrow enough that its base is a section.
+  for (;;) {
+    b.corners.clear();
+    for (int i = 0; i < 3; ++i) b.corners.push_back(b.apex + Vec3(coord(), -1.0, coord()));
+    const Sign s = orient3d(b.apex, b.corners[0], b.corners[1], b.corners[2]);
+    if (s == Sign::Zero || min_angle(b.corners) < 15.0 * kPi / 180.0) continue;
+    if (s == Sign::Negative) std::swap(b.corners[1], b.corners[2]);
+    return b;
+  }
+}
+
+// Random triangles below the apex: loose ones, fans around a shared vertex and
+// strips with shared edges; on a coarse grid, so coplanar, collinear and
+// coincident configurations are common.
+std::vector<Triangle> random_triangles(std::mt19937_64& rng, bool on_grid) {
+  std::uniform_real_distribution<double> d(-1.5, 1.5);
+  auto coord = [&] { return on_grid ? std::round(d(rng) * 2) / 2 : d(rng); };
+  auto point = [&] { return Vec3(coord(), std::abs(coord()) * 0.6 - 0.5, coord()); };
+  std::vector<Triangle> tris;
+  auto add = [&](Vec3 a, Vec3 b, Vec3 c) {
+    if (!collinear(a, b, c)) tris.push_back({{a, b, c}});
+  };
+  const int loose = std::uniform_int_distribution<int>(1, 6)(rng);
+  for (int i = 0; i < loose; ++i) add(point(), point(), point());
+  const Vec3 hub = point();
+  Vec3 prev = point();
+  for (int i = 0; i < 4; ++i) {
+    const Vec3 next = point();
+    add(hub, prev, next);
+    prev = next;
+  }
+  Vec3 s0 = point(), s1 = point();
+  for (int i = 0; i < 4; ++i) {
+    const Vec3 s2 = point();
+    add(s0, s1, s2);
+    s0 = s1;
+    s1 = s2;
+  }
+  return tris;
+}
+
+std::vector<int> all_indices(std::size_t n) {
+  std::vector<int> v(n);
+  for (std::size_t i = 0; i < n; ++i) v[i] = int(i);
+  return v;
+}
+
+double total_solid_angle(const SplitResult& r, const Vec3& apex) {
+  double s = 0.0;
+  for (const Fragment& f : r.fragments) s += solid_angle(f.polygon, apex);
+  for (const ConvexPolygon& e : r.escaped) s += solid_angle(e, apex);
+  return s;
+}
+
+// Invariant 1: fragments and escaped part partition the beam's solid angle.
+TEST(Splitter, PartitionOfSolidAngle) {
+  std::mt19937_64 rng(2024);
+  for (int trial = 0; trial < 600; ++trial) {
+    const bool grid = trial % 2 == 1;
+    const Beam beam = random_beam(rng, grid);
+    const std::vector<Triangle> tris = random_triangles(rng, grid);
+    const SplitResult r = split_beam(tris, all_indices(tris.size()), beam);
+    const double want = solid_angle(beam.base(), beam.apex);
+    ASSERT_NEAR(total_solid_angle(r, beam.apex), want, 1e-12 * want) << "trial " << trial;
+  }
+}
+
+// Invariant 2: along a direction inside the beam, exactly one part of the
+// partition contains it, and a fragment's triangle is the first one the ray
+// from the apex hits (checked against the watertight ray cast).
+TEST(Splitter, FragmentsAreWhatTheApexSees) {
+  std::mt19937_64 rng(99);
+  std::uniform_real_distribution<double> u(0, 1);
+  int checked = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const bool grid = trial % 2 == 1;
+    const Beam beam = random_beam(rng, grid);
+    const std::vector<Triangle> tris = random_triangles(rng, grid);
+    Bvh bvh;
+    bvh.build(tris);
+    const SplitResult r = split_beam(tris, all_indices(tris.size()), beam);
+    for (int k = 0; k < 200; ++k) {
+      double a = u(rng), b = u(rng);
+      if (a + b > 1) a = 1 - a, b = 1 - b;
+      const Vec3 target = beam.corners[0] + (beam.corners[1] - beam.corners[0]) * a +
+                          (beam.corners[2] - beam.corners[0]) * b;
+      int containing = 0, triangle = -1;
+      for (const Fragment& f : r.fragments) {
+        ConvexPolygon p = f.polygon;
+        orient_positive(p, beam.apex);
+        if (cone_contains(p, beam.apex, target)) ++containing, triangle = f.triangle;
+      }
+      for (ConvexPolygon e : r.escaped) {
+        orient_positive(e, beam.apex);
+        if (cone_contains(e, beam.apex, target)) ++containing, triangle = -1;
+      }
+      const Vec3 dir = target - beam.apex;
+      const RayHit hit = bvh.intersect(tris, {beam.apex, dir}, 0.0, 1e300);
+      // Samples on a boundary (measure zero, but the grid makes some likely) are skipped.
+      if (containing != 1) continue;
+      ++checked;
+      if (triangle < 0) {
+        ASSERT_FALSE(hit) << "escaped, yet the ray hits " << hit.triangle << "; trial " << trial;
+        continue;
+      }
+      // The fragment's triangle is the nearest one, or coplanar with it (then
+      // the two distances agree to rounding and either may be reported).
+      ASSERT_TRUE(hit) << "trial " << trial << " sample " << k;
+      const Triangle& t = tris[triangle];
+      const double t_frag = glm::dot(t.normal(), t.v[0] - beam.apex) / glm::dot(t.normal(), dir);
+      ASSERT_LE(t_frag, hit.t * (1 + 1e-9)) << "trial " << trial << " sample " << k << ": fragment of "
+                                           << triangle << ", nearest " << hit.triangle;
+    }
+  }
+  EXPECT_GT(checked, 30000);
+}
+
+// Rectangle [x0, x1] x [z0, z1] at depth h below the apex (apex over the origin).
+double rect_solid_angle(double x0, double x1, double z0, double z1, double h) {
+  auto f = [h](double x, double z) { return std::atan(x * z / (h * std::sqrt(h * h + x * x + z * z))); };
+  return f(x1, z1) - f(x0, z1) - f(x1, z0) + f(x0, z0);
+}
+
+// A square occluder above a floor lit by a point light: the shadow is the
+// occluder's projection and the flux on the floor is the analytic one.
+TEST(Splitter, ExactShadowOfASquare) {
+  Scene s;
+  const int white = add_material(s, Spectrum(0.8));
+  const double h = 1.25, ho = 0.5, half = 0.3;  // light height, occluder height, half-size
+  add_quad(s, {-2, 0, -2}, {-2, 0, 2}, {2, 0, 2}, {2, 0, -2}, white);
+  add_quad(s, {-half, ho, -half}, {-half, ho, half}, {half, ho, half}, {half, ho, -half}, white);
+  add_point_light(s, {0, h, 0}, Spectrum(5.0));
+  s.finalise();
+  const LightTransport t = trace_lights(s);
+
+  // The shadow: every fragment of the occluder, projected from the light onto
+  // the floor, lies in the analytic shadow square, and its corners are reached.
+  const double shadow = half * h / (h - ho);
+  double floor_flux = 0.0, occluder_flux = 0.0;
+  int corners_found = 0;
+  for (const Footprint& f : t.footprints) {
+    for (const ConvexPolygon& p : f.pieces) {
+      const double flux = 5.0 * solid_angle(p, f.apex);
+      if (f.triangle < 2) {
+        floor_flux += flux;
+        for (const Vec3& v : p.v)
+          if (std::abs(std::abs(v.x) - shadow) <= 1e-9 * shadow &&
+              std::abs(std::abs(v.z) - shadow) <= 1e-9 * shadow)
+            ++corners_found;
+      } else {
+        occluder_flux += flux;
+        for (const Vec3& v : p.v) {
+          const Vec3 proj = f.apex + (v - f.apex) * (h / (h - ho));
+          EXPECT_NEAR(proj.y, 0.0, 1e-12);
+          EXPECT_LE(std::abs(proj.x), shadow * (1 + 1e-9));
+          EXPECT_LE(std::abs(proj.z), shadow * (1 + 1e-9));
+        }
+      }
+    }
+  }
+  // Each shadow corner is a vertex of the lit floor fragments.
+  EXPECT_GE(corners_found, 4);
+  const double omega_floor = rect_solid_angle(-2, 2, -2, 2, h);
+  const double omega_shadow = rect_solid_angle(-shadow, shadow, -shadow, shadow, h);
+  EXPECT_NEAR(floor_flux, 5.0 * (omega_floor - omega_shadow), 1e-9 * floor_flux);
+  EXPECT_NEAR(occluder_flux, 5.0 * omega_shadow, 1e-9 * occluder_flux);
+  // And the ledger agrees, per band (three bands of 5 W/sr).
+  const LedgerEntry e = t.ledger.total();
+  EXPECT_NEAR(sum(e.deposited), 3.0 * (floor_flux + occluder_flux), 1e-12 * sum(e.deposited));
+  EXPECT_NEAR(sum(e.escaped), 3.0 * 5.0 * (4 * kPi - omega_floor), 1e-9 * sum(e.escaped));
+}
+
+// A light exactly in the plane of a wall: the wall is seen edge-on, takes no
+// light and casts no shadow; everything still balances.
+TEST(Splitter, LightInThePlaneOfAWall) {
+  Scene s;
+  const int white = add_material(s, Spectrum(0.8));
+  add_quad(s, {-2, 0, -2}, {-2, 0, 2}, {2, 0, 2}, {2, 0, -2}, white);
+  add_quad(s, {0, 0, -1}, {0, 1, -1}, {0, 1, 1}, {0, 0, 1}, white);  // the wall x = 0
+  add_point_light(s, {0, 0.5, 0}, Spectrum(1.0));
+  s.finalise();
+  const LightTransport t = trace_lights(s);
+  for (const Footprint& f : t.footprints) EXPECT_LT(f.triangle, 2);
+  EXPECT_NEAR(sum(t.ledger.total().deposited), 3.0 * rect_solid_angle(-2, 2, -2, 2, 0.5), 1e-12);
+  EXPECT_LT(t.ledger.total().rel_imbalance(), 1e-13);
+}
+
+// Coincident triangles (the same quad twice): the light lands once.
+TEST(Splitter, CoincidentTrianglesAreLitOnce) {
+  Scene s;
+  const int white = add_material(s, Spectrum(0.8));
+  add_quad(s, {-1, 0, -1}, {-1, 0, 1}, {1, 0, 1}, {1, 0, -1}, white);
+  add_quad(s, {-1, 0, -1}, {-1, 0, 1}, {1, 0, 1}, {1, 0, -1}, white);
+  add_point_light(s, {0.1, 0.7, 0.2}, Spectrum(1.0));
+  s.finalise();
+  const LightTransport t = trace_lights(s);
+  const double want = rect_solid_angle(-1.1, 0.9, -1.2, 0.8, 0.7);
+  EXPECT_NEAR(sum(t.ledger.total().deposited), 3.0 * want, 1e-12);
+  for (const Footprint& f : t.footprints) EXPECT_LT(f.triangle, 2);  // the first copy wins
+}
+
+}  // namespace
+}  // namespace frustra

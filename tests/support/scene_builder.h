@@ -1,0 +1,52 @@
+// Building small scenes in code for tests and benchmarks.
+#pragma once
+
+#include "frustra/scene.h"
+
+#include <string>
+
+namespace frustra::testing {
+
+// Appends the two triangles of the quad a, b, c, d (counter-clockwise seen from
+// the front) with material `material`.
+inline void add_quad(Scene& s, Vec3 a, Vec3 b, Vec3 c, Vec3 d, int material = 0) {
+  s.triangles.push_back({{a, b, c}, material});
+  s.triangles.push_back({{a, c, d}, material});
+}
+
+inline int add_material(Scene& s, Spectrum albedo, MaterialKind kind = MaterialKind::Diffuse,
+                        bool double_sided = false) {
+  Material m;
+  m.name = "m" + std::to_string(s.materials.size());
+  m.base_color = albedo;
+  m.kind = kind;
+  m.double_sided = double_sided;
+  s.materials.push_back(m);
+  return int(s.materials.size()) - 1;
+}
+
+inline void add_point_light(Scene& s, Vec3 position, Spectrum intensity) {
+  Light l;
+  l.name = "light" + std::to_string(s.lights.size());
+  l.position = position;
+  l.intensity = intensity;
+  s.lights.push_back(l);
+}
+
+// A camera at `eye` looking at `target` with +Y up.
+inline void add_camera(Scene& s, Vec3 eye, Vec3 target, double yfov, double aspect) {
+  Camera c;
+  c.name = "camera" + std::to_string(s.cameras.size());
+  c.position = eye;
+  c.forward = glm::normalize(target - eye);
+  c.right = glm::normalize(glm::cross(c.forward, Vec3(0, 1, 0)));
+  c.up = glm::cross(c.right, c.forward);
+  c.yfov = yfov;
+  c.aspect = aspect;
+  s.cameras.push_back(c);
+}
+
+// The directory of the project's data/ (set by CMake).
+inline std::string data_dir() { return FRUSTRA_DATA_DIR; }
+
+}  // namespace frustra::testing
