@@ -26,7 +26,7 @@ TEST(Ledger, BalancesOnEveryShippedScene) {
     EXPECT_LE(t.ledger.total().rel_imbalance(), 1e-12) << entry.path();
     ++scenes;
   }
-  EXPECT_GE(scenes, 7);
+  EXPECT_GE(scenes, 7);  // data/refs, data/loader and data/scenes
 }
 
 TEST(Ledger, JsonHasTotalAndPerLightEntries) {

@@ -145,27 +145,54 @@ RayHit Bvh::intersect(std::span<const Triangle> triangles, const Ray& ray, doubl
   return best;
 }
 
-void Bvh::query_region(std::span<const PointPlane> planes, std::vector<int>& out) const {
+void Bvh::query_cone(std::span<const Triangle> triangles, const Vec3& apex, const ConvexPolygon& section,
+                     std::vector<int>& out) const {
   out.clear();
-  if (nodes_.empty()) return;
+  if (nodes_.empty() || section.v.size() < 3) return;
+  // Along each axis, the cone stays on one side of the apex when every edge ray
+  // does: then boxes wholly beyond the apex on the other side cannot meet it.
+  bool never_below[3], never_above[3];
+  for (int k = 0; k < 3; ++k) {
+    never_below[k] = never_above[k] = true;
+    for (const Vec3& c : section.v) {
+      never_below[k] = never_below[k] && c[k] >= apex[k];
+      never_above[k] = never_above[k] && c[k] <= apex[k];
+    }
+  }
+  const std::size_t n = section.v.size();
+  // The same tests on a triangle's own vertices: a box of a few triangles is a
+  // loose fit for a narrow cone.
+  auto triangle_outside = [&](const Triangle& t) {
+    for (int k = 0; k < 3; ++k) {
+      if (never_below[k] && t.v[0][k] < apex[k] && t.v[1][k] < apex[k] && t.v[2][k] < apex[k]) return true;
+      if (never_above[k] && t.v[0][k] > apex[k] && t.v[1][k] > apex[k] && t.v[2][k] > apex[k]) return true;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec3 &a = section.v[i], &b = section.v[(i + 1) % n];
+      if (orient3d(apex, a, b, t.v[0]) == Sign::Negative && orient3d(apex, a, b, t.v[1]) == Sign::Negative &&
+          orient3d(apex, a, b, t.v[2]) == Sign::Negative)
+        return true;
+    }
+    return false;
+  };
   std::vector<std::uint32_t> stack{0};
   while (!stack.empty()) {
     const std::uint32_t index = stack.back();
     stack.pop_back();
     const Node& node = nodes_[index];
     bool outside = false;
-    for (const PointPlane& plane : planes) {
+    for (int k = 0; k < 3 && !outside; ++k)
+      outside = (never_below[k] && node.box.hi[k] < apex[k]) || (never_above[k] && node.box.lo[k] > apex[k]);
+    for (std::size_t i = 0; i < n && !outside; ++i) {
+      const Vec3 &a = section.v[i], &b = section.v[(i + 1) % n];
       bool all_neg = true;
-      for (int c = 0; c < 8 && all_neg; ++c)
-        all_neg = plane.side(node.box.corner(c)) == Sign::Negative;
-      if (all_neg) {
-        outside = true;
-        break;
-      }
+      for (int c = 0; c < 8 && all_neg; ++c) all_neg = orient3d(apex, a, b, node.box.corner(c)) == Sign::Negative;
+      outside = all_neg;
     }
     if (outside) continue;
     if (node.count > 0) {
-      for (std::uint32_t i = node.first; i < node.first + node.count; ++i) out.push_back(order_[i]);
+      for (std::uint32_t i = node.first; i < node.first + node.count; ++i)
+        if (!triangle_outside(triangles[order_[i]])) out.push_back(order_[i]);
     } else {
       stack.push_back(node.right);
       stack.push_back(node.first);

@@ -140,11 +140,9 @@ bool may_overlap(const ConvexPolygon& piece, const Candidate& a) {
 
 }  // namespace
 
-void beam_candidates(const Bvh& bvh, const Beam& beam, std::vector<int>& out) {
-  std::vector<PointPlane> planes;
-  planes.reserve(beam.sides());
-  for (std::size_t i = 0; i < beam.sides(); ++i) planes.push_back(beam.side(i));
-  bvh.query_region(planes, out);
+void beam_candidates(std::span<const Triangle> triangles, const Bvh& bvh, const Beam& beam,
+                     std::vector<int>& out) {
+  bvh.query_cone(triangles, beam.apex, beam.base(), out);
 }
 
 SplitResult split_beam(std::span<const Triangle> triangles, std::span<const int> candidate_ids,

@@ -65,7 +65,7 @@ class LightPass {
     const PredicateStats before = predicate_stats();
     BeamResult out;
     std::vector<int> candidates;
-    beam_candidates(scene_.bvh, beam, candidates);
+    beam_candidates(scene_.triangles, scene_.bvh, beam, candidates);
     const bool quarterable = beam.sides() == 3 && beam.subdivision < options_.max_subdivision;
     if (quarterable && int(candidates.size()) > options_.max_candidates) {
       const PredicateStats after = predicate_stats();

@@ -37,10 +37,14 @@ class Bvh {
   RayHit intersect(std::span<const Triangle> triangles, const Ray& ray, double t_min,
                    double t_max, int ignore = -1) const;
 
-  // Indices of the triangles whose boxes are not wholly outside one of the
-  // half-spaces (positive sides of `planes`). Conservative: exact orient3d on
-  // box corners decides, so no triangle that touches the region is missed.
-  void query_region(std::span<const PointPlane> planes, std::vector<int>& out) const;
+  // Indices of the triangles that may meet the cone from `apex` through
+  // the convex polygon `section` (positively oriented, see polygon.h). A box or
+  // a triangle is left out only when it is exactly known to miss the cone:
+  // wholly outside one side plane (orient3d on its corners), or beyond an
+  // axis-aligned plane the cone never crosses (compared on stored coordinates).
+  // Conservative: no triangle that touches the cone is missed.
+  void query_cone(std::span<const Triangle> triangles, const Vec3& apex, const ConvexPolygon& section,
+                  std::vector<int>& out) const;
 
  private:
   struct Node {

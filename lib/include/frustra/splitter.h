@@ -31,7 +31,8 @@ struct SplitResult {
 };
 
 // Candidate triangles of a beam: those whose boxes touch its cone.
-void beam_candidates(const Bvh& bvh, const Beam& beam, std::vector<int>& out);
+void beam_candidates(std::span<const Triangle> triangles, const Bvh& bvh, const Beam& beam,
+                     std::vector<int>& out);
 
 // Splits `beam` against the candidate triangles `candidates` of `triangles`.
 SplitResult split_beam(std::span<const Triangle> triangles, std::span<const int> candidates,

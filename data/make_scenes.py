@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
-"""Writes the small glTF fixtures of data/loader/ and data/bad/ that the tests load.
+"""Writes the scenes of data/scenes/ and the small glTF fixtures of data/loader/.
 
-Run from anywhere: python3 data/make_fixtures.py. The files are committed; this
+Run from anywhere: python3 data/make_scenes.py. The files are committed; this
 script is their source, kept so that each can be regenerated or varied.
 """
 import base64, json, math, os, struct
@@ -11,7 +11,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 
 def gltf(meshes, nodes, buffers, accessors, views, lights=None, cameras=None, materials=None,
          extra=None):
-    g = {"asset": {"version": "2.0", "generator": "frustra make_fixtures.py"},
+    g = {"asset": {"version": "2.0", "generator": "frustra make_scenes.py"},
          "scene": 0, "scenes": [{"nodes": [i for i, n in enumerate(nodes) if not n.pop("_child", False)]}],
          "nodes": nodes, "meshes": meshes, "accessors": accessors, "bufferViews": views,
          "buffers": buffers}
@@ -180,7 +180,111 @@ def glb():
         f.write(struct.pack("<4sII", b"glTF", 2, 12 + len(body)) + body)
 
 
+def box(center, size, yaw=0.0):
+    """The 12 outward-facing triangles of a box rotated by `yaw` about +y."""
+    cx, cy, cz = center
+    sx, sy, sz = (s / 2 for s in size)
+    c, s_ = math.cos(yaw), math.sin(yaw)
+    def p(x, y, z):
+        return (cx + c * x + s_ * z, cy + y, cz - s_ * x + c * z)
+    corners = [p(x, y, z) for x in (-sx, sx) for y in (-sy, sy) for z in (-sz, sz)]
+    faces = [(0, 1, 3, 2), (4, 6, 7, 5), (0, 4, 5, 1), (2, 3, 7, 6), (0, 2, 6, 4), (1, 5, 7, 3)]
+    tris = []
+    for a, b, c_, d in faces:
+        tris += [(corners[a], corners[b], corners[c_]), (corners[a], corners[c_], corners[d])]
+    return tris
+
+
+def icosphere(center, radius, levels):
+    t = (1 + 5 ** 0.5) / 2
+    verts = [(-1, t, 0), (1, t, 0), (-1, -t, 0), (1, -t, 0), (0, -1, t), (0, 1, t), (0, -1, -t),
+             (0, 1, -t), (t, 0, -1), (t, 0, 1), (-t, 0, -1), (-t, 0, 1)]
+    faces = [(0, 11, 5), (0, 5, 1), (0, 1, 7), (0, 7, 10), (0, 10, 11), (1, 5, 9), (5, 11, 4),
+             (11, 10, 2), (10, 7, 6), (7, 1, 8), (3, 9, 4), (3, 4, 2), (3, 2, 6), (3, 6, 8),
+             (3, 8, 9), (4, 9, 5), (2, 4, 11), (6, 2, 10), (8, 6, 7), (9, 8, 1)]
+    def norm(v):
+        l = math.sqrt(sum(x * x for x in v))
+        return tuple(x / l for x in v)
+    tris = [tuple(norm(verts[i]) for i in f) for f in faces]
+    for _ in range(levels):
+        out = []
+        for a, b, c in tris:
+            ab = norm(tuple((x + y) / 2 for x, y in zip(a, b)))
+            bc = norm(tuple((x + y) / 2 for x, y in zip(b, c)))
+            ca = norm(tuple((x + y) / 2 for x, y in zip(c, a)))
+            out += [(a, ab, ca), (ab, b, bc), (ca, bc, c), (ab, bc, ca)]
+        tris = out
+    return [tuple(tuple(center[k] + radius * v[k] for k in range(3)) for v in t) for t in tris]
+
+
+def quad(a, b, c, d):
+    return [(a, b, c), (a, c, d)]
+
+
+def look_at_quaternion(eye, target):
+    """Rotation (x, y, z, w) turning -Z toward target with +Y up."""
+    f = [t - e for t, e in zip(target, eye)]
+    l = math.sqrt(sum(x * x for x in f))
+    f = [x / l for x in f]
+    r = [-f[2], 0.0, f[0]]  # f x up
+    l = math.sqrt(sum(x * x for x in r))
+    r = [x / l for x in r]
+    u = [r[1] * f[2] - r[2] * f[1], r[2] * f[0] - r[0] * f[2], r[0] * f[1] - r[1] * f[0]]
+    m = [[r[0], u[0], -f[0]], [r[1], u[1], -f[1]], [r[2], u[2], -f[2]]]  # columns x, y, z
+    tr = m[0][0] + m[1][1] + m[2][2]
+    w = math.sqrt(max(0.0, 1 + tr)) / 2
+    x = (m[2][1] - m[1][2]) / (4 * w)
+    y = (m[0][2] - m[2][0]) / (4 * w)
+    z = (m[1][0] - m[0][1]) / (4 * w)
+    return [x, y, z, w]
+
+
+def default_scene():
+    # A corner of a room with a box, a tall block, a faceted sphere and a thin
+    # column under a warm point light and a cool spot light: hard, exact
+    # shadows, coloured where only one light reaches.
+    objects = [
+        ("floor", quad((-3, 0, -3), (-3, 0, 3), (3, 0, 3), (3, 0, -3)), 0),
+        ("back_wall", quad((-3, 0, -3), (3, 0, -3), (3, 3, -3), (-3, 3, -3)), 1),
+        ("left_wall", quad((-3, 0, -3), (-3, 3, -3), (-3, 3, 3), (-3, 0, 3)), 1),
+        ("box", box((-0.9, 0.4, -0.6), (0.8, 0.8, 0.8), 0.5), 2),
+        ("block", box((0.9, 0.75, -1.4), (0.5, 1.5, 0.5), -0.3), 3),
+        ("sphere", icosphere((0.4, 0.55, 0.6), 0.55, 2), 4),
+        ("column", box((-1.9, 1.0, 0.9), (0.15, 2.0, 0.15), 0.2), 3),
+    ]
+    mats = [
+        {"name": "floor", "pbrMetallicRoughness": {"baseColorFactor": [0.8, 0.8, 0.78, 1], "metallicFactor": 0}},
+        {"name": "wall", "pbrMetallicRoughness": {"baseColorFactor": [0.75, 0.72, 0.7, 1], "metallicFactor": 0}},
+        {"name": "red", "pbrMetallicRoughness": {"baseColorFactor": [0.8, 0.22, 0.15, 1], "metallicFactor": 0}},
+        {"name": "teal", "pbrMetallicRoughness": {"baseColorFactor": [0.15, 0.55, 0.6, 1], "metallicFactor": 0}},
+        {"name": "white", "pbrMetallicRoughness": {"baseColorFactor": [0.9, 0.9, 0.9, 1], "metallicFactor": 0}},
+    ]
+    b = Buffer()
+    meshes, nodes = [], []
+    for name, tris, mat in objects:
+        pts = [p for t in tris for p in t]
+        acc = b.positions(pts)
+        meshes.append({"name": name, "primitives": [{"attributes": {"POSITION": acc}, "material": mat}]})
+        nodes.append({"name": name, "mesh": len(meshes) - 1})
+    spot_pos = (2.4, 3.2, 2.2)
+    nodes.append({"name": "warm_light", "translation": [-1.2, 2.6, 1.8],
+                  "extensions": {"KHR_lights_punctual": {"light": 0}}})
+    nodes.append({"name": "cool_spot", "translation": list(spot_pos),
+                  "rotation": look_at_quaternion(spot_pos, (0.0, 0.0, -0.5)),
+                  "extensions": {"KHR_lights_punctual": {"light": 1}}})
+    eye = (2.6, 2.3, 4.6)
+    nodes.append({"name": "camera", "camera": 0, "translation": list(eye),
+                  "rotation": look_at_quaternion(eye, (-0.3, 0.6, -0.6))})
+    lights = [{"name": "warm_light", "type": "point", "color": [1.0, 0.78, 0.55], "intensity": 6000.0},
+              {"name": "cool_spot", "type": "spot", "color": [0.55, 0.75, 1.0], "intensity": 14000.0,
+               "spot": {"innerConeAngle": 0.45, "outerConeAngle": 0.6}}]
+    cameras = [{"name": "camera", "type": "perspective",
+                "perspective": {"yfov": 0.75, "aspectRatio": 1.5, "znear": 0.05}}]
+    write("scenes/default.gltf", gltf(meshes, nodes, b.buffers(), b.accessors, b.views, lights, cameras, mats))
+
+
 if __name__ == "__main__":
+    default_scene()
     strip_and_fan()
     hierarchy()
     blender_like()
