@@ -13,7 +13,6 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
-#include <map>
 
 namespace {
 
@@ -30,11 +29,7 @@ int main(int argc, char** argv) {
   std::string scene_path, exr_path, png_path, camera, ledger_path;
   int width = 640, spp = 16, threads = 0;
   double exposure = 0.0;
-  frustra::LightUnits units = frustra::LightUnits::Photometric;
   bool quiet = false;
-  const std::map<std::string, frustra::LightUnits> unit_names{
-      {"photometric", frustra::LightUnits::Photometric},
-      {"radiometric", frustra::LightUnits::Radiometric}};
   cli.add_option("scene", scene_path, "glTF 2.0 scene (.gltf or .glb)")->required();
   cli.add_option("-o,--output,--outfile", exr_path, "output image (OpenEXR, float RGB)")->required();
   cli.add_option("--png", png_path, "also write an 8-bit sRGB PNG preview here");
@@ -48,10 +43,11 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 4096))->capture_default_str();
   cli.add_option("--exposure", exposure, "PNG exposure in stops (EXR is unaffected)")
       ->capture_default_str();
-  cli.add_option("--light-units", units, "units of light intensities: photometric (glTF's cd, lux "
-                                         "at 683 lm/W) or radiometric (W/sr, W/m^2)")
-      ->transform(CLI::CheckedTransformer(unit_names, CLI::ignore_case))
-      ->default_str("photometric");
+  std::string unit_name = "photometric";
+  cli.add_option("--light-units", unit_name, "units of light intensities: photometric (glTF's cd "
+                                             "and lux, at 683 lm/W) or radiometric (W/sr, W/m^2)")
+      ->check(CLI::IsMember({"photometric", "radiometric"}))
+      ->capture_default_str();
   cli.add_flag("-q,--quiet", quiet, "no progress bars");
   try {
     cli.parse(argc, argv);
@@ -64,6 +60,8 @@ int main(int argc, char** argv) {
 
   try {
     const auto t_load = std::chrono::steady_clock::now();
+    const frustra::LightUnits units = unit_name == "radiometric" ? frustra::LightUnits::Radiometric
+                                                                 : frustra::LightUnits::Photometric;
     const frustra::Scene scene = frustra::load_gltf(scene_path, {units});
     for (const std::string& w : scene.warnings) std::cerr << "warning: " << w << "\n";
     const frustra::Camera& cam = scene.camera(camera);  // fail before the light pass

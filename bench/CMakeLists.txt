@@ -1,0 +1,6 @@
+find_package(benchmark CONFIG REQUIRED)
+add_executable(frustra_bench bench_light_pass.cpp)
+target_link_libraries(frustra_bench PRIVATE frustra::frustra benchmark::benchmark)
+target_include_directories(frustra_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_compile_options(frustra_bench PRIVATE -Wall -Wextra)
+target_compile_definitions(frustra_bench PRIVATE FRUSTRA_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

@@ -46,3 +46,8 @@ bad_input(bad_width "width" ${PROJECT_SOURCE_DIR}/data/refs/s1_plane_point.gltf 
 bad_input(zero_spp "spp" ${PROJECT_SOURCE_DIR}/data/refs/s1_plane_point.gltf -o ${OUT} --spp 0)
 bad_input(missing_output "output" ${PROJECT_SOURCE_DIR}/data/refs/s1_plane_point.gltf)
 bad_input(unwritable_output "cannot write" ${PROJECT_SOURCE_DIR}/data/refs/s1_plane_point.gltf -o /nonexistent/dir/x.exr)
+
+# The installed package works for a program outside the tree.
+add_test(NAME package.find_package
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check.sh ${PROJECT_BINARY_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/consumer_work ${PROJECT_SOURCE_DIR}/data/scenes/default.gltf)

@@ -394,7 +394,8 @@ void Loader::load_camera(int camera, const Mat4& world, int node) {
     return;
   }
   Camera c;
-  c.name = src.name.empty() ? m_->nodes[node].name : src.name;
+  c.node_name = m_->nodes[node].name;
+  c.name = src.name.empty() ? c.node_name : src.name;
   c.yfov = src.perspective.yfov;
   if (!(c.yfov > 0.0 && c.yfov < kPi)) fail(element, "yfov must lie in (0, pi)");
   c.aspect = src.perspective.aspectRatio;

@@ -47,7 +47,7 @@ const Camera& Scene::camera(const std::string& name) const {
   if (cameras.empty()) throw SceneError(source + ": the scene has no perspective camera to render from");
   if (name.empty()) return cameras.front();
   for (const Camera& c : cameras)
-    if (c.name == name) return c;
+    if (c.name == name || c.node_name == name) return c;
   std::string known;
   for (const Camera& c : cameras) known += (known.empty() ? "" : ", ") + ("'" + c.name + "'");
   throw SceneError(source + ": no camera named '" + name + "' (cameras: " + known + ")");

@@ -47,7 +47,8 @@ struct Light {
 };
 
 struct Camera {
-  std::string name;
+  std::string name;       // the glTF camera's name, or its node's when it has none
+  std::string node_name;  // the node that holds it
   Vec3 position{0.0};
   Vec3 right{1, 0, 0}, up{0, 1, 0}, forward{0, 0, -1};  // orthonormal, world space
   double yfov = kPi / 4.0;
@@ -67,7 +68,8 @@ struct Scene {
   // Builds the acceleration structure; call once the triangles are final.
   void finalise();
   Bounds3 bounds() const { return bvh.bounds(); }
-  // The camera named `name`, or the first one; throws SceneError when absent.
+  // The camera whose name or node name is `name`, or the first one; throws
+  // SceneError when there is none.
   const Camera& camera(const std::string& name = {}) const;
 };
 
