@@ -91,7 +91,7 @@ int main(int argc, char** argv) {
     frustra::app::ProgressBar camera_bar("camera pass", !quiet);
     render.progress = [&](double f) { camera_bar.update(f); };
     const auto t_cam = std::chrono::steady_clock::now();
-    const frustra::FootprintIndex index(transport.footprints, scene.triangles.size());
+    const frustra::FootprintIndex index(transport.footprints, scene.triangles);
     const frustra::Film film = frustra::render_camera(scene, index, render);
     camera_bar.finish();
     const double cam_s = seconds_since(t_cam);

@@ -109,7 +109,7 @@ void BM_RenderDefaultScene(benchmark::State& state) {
   const Scene scene = load_gltf(std::string(FRUSTRA_DATA_DIR) + "/scenes/default.gltf");
   for (auto _ : state) {
     const LightTransport t = trace_lights(scene);
-    const FootprintIndex index(t.footprints, scene.triangles.size());
+    const FootprintIndex index(t.footprints, scene.triangles);
     RenderOptions ro;
     benchmark::DoNotOptimize(render_camera(scene, index, ro));
   }

@@ -22,7 +22,7 @@ using testing::data_dir;
 
 Film render(const Scene& scene, int width, int spp) {
   const LightTransport t = trace_lights(scene);
-  const FootprintIndex index(t.footprints, scene.triangles.size());
+  const FootprintIndex index(t.footprints, scene.triangles);
   RenderOptions options;
   options.width = width;
   options.spp = spp;
@@ -104,7 +104,7 @@ TEST(Render, DeterministicAcrossThreadCounts) {
   const LightTransport a = trace_lights(s, one), b = trace_lights(s, two);
   ASSERT_EQ(a.footprints.size(), b.footprints.size());
   EXPECT_EQ(a.ledger.total().deposited, b.ledger.total().deposited);
-  const FootprintIndex ia(a.footprints, s.triangles.size()), ib(b.footprints, s.triangles.size());
+  const FootprintIndex ia(a.footprints, s.triangles), ib(b.footprints, s.triangles);
   RenderOptions ro;
   ro.width = 48;
   ro.threads = 1;

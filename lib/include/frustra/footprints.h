@@ -10,8 +10,10 @@
 #include "frustra/beam.h"
 #include "frustra/polygon.h"
 #include "frustra/spectrum.h"
+#include "frustra/triangle.h"
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 namespace frustra {
@@ -33,7 +35,8 @@ struct Footprint {
 class FootprintIndex {
  public:
   FootprintIndex() = default;
-  FootprintIndex(const std::vector<Footprint>& footprints, std::size_t triangle_count);
+  // Keeps a reference to `footprints`, which must outlive the index.
+  FootprintIndex(const std::vector<Footprint>& footprints, std::span<const Triangle> triangles);
 
   // Irradiance (W/m^2 per band) at point x of triangle `tri`, on its front or
   // back side. A point on the common side of two beams counts in exactly one
@@ -42,8 +45,22 @@ class FootprintIndex {
   Spectrum irradiance(const Scene& scene, int tri, const Vec3& x, bool front) const;
 
  private:
+  // The footprints of one triangle; with many of them, a uniform grid over the
+  // triangle's projection onto its dominant coordinate plane lists, per cell,
+  // those whose (padded) boxes reach it.
+  struct TriangleIndex {
+    std::vector<std::uint32_t> all;
+    int u = 0, w = 1;            // projection axes
+    double lo_u = 0, lo_w = 0, inv_du = 0, inv_dw = 0;
+    int nu = 0, nw = 0;          // 0: no grid, scan `all`
+    std::vector<std::uint32_t> cell_start, cell_items;
+    int cell(double x, double lo, double inv, int n) const;
+  };
+  std::span<const std::uint32_t> candidates(const TriangleIndex& t, const Vec3& x) const;
+
   const std::vector<Footprint>* footprints_ = nullptr;
-  std::vector<std::vector<std::uint32_t>> by_triangle_;
+  std::vector<Bounds3> padded_;  // per footprint
+  std::vector<TriangleIndex> by_triangle_;
 };
 
 }  // namespace frustra
