@@ -28,10 +28,12 @@ namespace {
 void write_atomically(const std::string& path, const std::function<void(const std::string&)>& write) {
   static std::atomic<unsigned> counter{0};
   const std::filesystem::path target(path);
-  const std::string tmp = (target.parent_path() / ("." + target.filename().string() + ".tmp" +
-                                                   std::to_string(::getpid()) + "_" +
-                                                   std::to_string(counter++)))
-                              .string();
+  // Hidden, beside the target (so the rename stays on one file system), unique
+  // per process and call.
+  std::string name = ".";
+  name += target.filename().string();
+  name += ".tmp" + std::to_string(::getpid()) + "_" + std::to_string(counter++);
+  const std::string tmp = (target.parent_path() / name).string();
   try {
     write(tmp);
     std::error_code ec;

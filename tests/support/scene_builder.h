@@ -7,6 +7,13 @@
 
 namespace frustra::testing {
 
+// A numbered name ("m0", "light1", ...). Built by appending: gcc 12 warns
+// falsely (-Wrestrict, its bug 105651) on "literal" + std::string.
+inline std::string numbered(std::string prefix, std::size_t n) {
+  prefix += std::to_string(n);
+  return prefix;
+}
+
 // Appends the two triangles of the quad a, b, c, d (counter-clockwise seen from
 // the front) with material `material`.
 inline void add_quad(Scene& s, Vec3 a, Vec3 b, Vec3 c, Vec3 d, int material = 0) {
@@ -17,7 +24,7 @@ inline void add_quad(Scene& s, Vec3 a, Vec3 b, Vec3 c, Vec3 d, int material = 0)
 inline int add_material(Scene& s, Spectrum albedo, MaterialKind kind = MaterialKind::Diffuse,
                         bool double_sided = false) {
   Material m;
-  m.name = "m" + std::to_string(s.materials.size());
+  m.name = numbered("m", s.materials.size());
   m.base_color = albedo;
   m.kind = kind;
   m.double_sided = double_sided;
@@ -27,7 +34,7 @@ inline int add_material(Scene& s, Spectrum albedo, MaterialKind kind = MaterialK
 
 inline void add_point_light(Scene& s, Vec3 position, Spectrum intensity) {
   Light l;
-  l.name = "light" + std::to_string(s.lights.size());
+  l.name = numbered("light", s.lights.size());
   l.position = position;
   l.intensity = intensity;
   s.lights.push_back(l);
@@ -36,7 +43,7 @@ inline void add_point_light(Scene& s, Vec3 position, Spectrum intensity) {
 // A camera at `eye` looking at `target` with +Y up.
 inline void add_camera(Scene& s, Vec3 eye, Vec3 target, double yfov, double aspect) {
   Camera c;
-  c.name = "camera" + std::to_string(s.cameras.size());
+  c.name = numbered("camera", s.cameras.size());
   c.position = eye;
   c.forward = glm::normalize(target - eye);
   c.right = glm::normalize(glm::cross(c.forward, Vec3(0, 1, 0)));
