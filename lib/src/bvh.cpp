@@ -146,7 +146,7 @@ RayHit Bvh::intersect(std::span<const Triangle> triangles, const Ray& ray, doubl
 }
 
 void Bvh::query_cone(std::span<const Triangle> triangles, const Vec3& apex, const ConvexPolygon& section,
-                     std::vector<int>& out) const {
+                     const PointPlane* near, std::vector<int>& out) const {
   out.clear();
   if (nodes_.empty() || section.v.size() < 3) return;
   // Along each axis, the cone stays on one side of the apex when every edge ray
@@ -163,6 +163,9 @@ void Bvh::query_cone(std::span<const Triangle> triangles, const Vec3& apex, cons
   // The same tests on a triangle's own vertices: a box of a few triangles is a
   // loose fit for a narrow cone.
   auto triangle_outside = [&](const Triangle& t) {
+    if (near && near->side(t.v[0]) != Sign::Positive && near->side(t.v[1]) != Sign::Positive &&
+        near->side(t.v[2]) != Sign::Positive)
+      return true;
     for (int k = 0; k < 3; ++k) {
       if (never_below[k] && t.v[0][k] < apex[k] && t.v[1][k] < apex[k] && t.v[2][k] < apex[k]) return true;
       if (never_above[k] && t.v[0][k] > apex[k] && t.v[1][k] > apex[k] && t.v[2][k] > apex[k]) return true;
@@ -183,6 +186,11 @@ void Bvh::query_cone(std::span<const Triangle> triangles, const Vec3& apex, cons
     bool outside = false;
     for (int k = 0; k < 3 && !outside; ++k)
       outside = (never_below[k] && node.box.hi[k] < apex[k]) || (never_above[k] && node.box.lo[k] > apex[k]);
+    if (near && !outside) {
+      bool behind = true;
+      for (int c = 0; c < 8 && behind; ++c) behind = near->side(node.box.corner(c)) != Sign::Positive;
+      outside = behind;
+    }
     for (std::size_t i = 0; i < n && !outside; ++i) {
       const Vec3 &a = section.v[i], &b = section.v[(i + 1) % n];
       bool all_neg = true;

@@ -20,6 +20,7 @@ Beam make_beam(const Light& light, int light_index, std::vector<Vec3> corners) {
   b.corners = std::move(corners);
   b.light = light_index;
   b.intensity = light.intensity;
+  b.axis = light.direction;
   b.kind = BeamKind::Primary;
   return b;
 }
@@ -90,10 +91,9 @@ struct SpotProfile {
 // polygon is first clipped to the hemisphere about the axis. f is zero outside
 // it (the outer cone is at most pi/2), so the clip changes no light, and it
 // keeps the antipode, where the formula would break down, out of the polygon.
-double spot_integral(const Light& light, const ConvexPolygon& whole, const Vec3& apex) {
+double spot_integral(const Light& light, const Vec3& a, const ConvexPolygon& whole, const Vec3& apex) {
   static const GaussLegendre<20> gl;
   const SpotProfile prof(light);
-  const Vec3& a = light.direction;
   Vec3 fu, fv;
   frame(a, fu, fv);
   PointPlane hemisphere{apex, apex + fu, apex + fv};
@@ -169,8 +169,9 @@ std::vector<Beam> primary_beams(const Light& light, int light_index) {
   return beams;
 }
 
-double falloff_solid_angle(const Light& light, const ConvexPolygon& poly, const Vec3& apex) {
-  if (light.kind == LightKind::Spot) return spot_integral(light, poly, apex);
+double falloff_solid_angle(const Light& light, const Vec3& axis, const ConvexPolygon& poly,
+                           const Vec3& apex) {
+  if (light.kind == LightKind::Spot) return spot_integral(light, axis, poly, apex);
   return solid_angle(poly, apex);
 }
 

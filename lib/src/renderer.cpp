@@ -12,19 +12,34 @@
 namespace frustra {
 namespace {
 
-// Radiance reaching the camera along `ray`: light -> diffuse surface -> camera.
-Spectrum radiance(const Scene& scene, const FootprintIndex& footprints, const Ray& ray) {
-  const RayHit hit = scene.bvh.intersect(scene.triangles, ray, 0.0, 1e300);
-  if (!hit) return Spectrum(0.0);
-  const Triangle& tri = scene.triangles[hit.triangle];
-  const Material& mat = scene.materials[tri.material];
-  if (!hit.front && !mat.double_sided) return Spectrum(0.0);
-  Spectrum l = mat.emission;
-  if (mat.kind == MaterialKind::Diffuse) {
+// Camera rays follow mirrors up to this many bounces; what lies beyond is black.
+constexpr int kMaxCameraBounces = 16;
+
+// Radiance reaching the camera along `ray`: light -> (mirror)* -> diffuse
+// surface -> (mirror)* -> camera.
+Spectrum radiance(const Scene& scene, const FootprintIndex& footprints, Ray ray) {
+  Spectrum throughput(1.0);
+  int from = -1;  // the triangle the ray leaves
+  for (int bounce = 0; bounce <= kMaxCameraBounces; ++bounce) {
+    const RayHit hit = scene.bvh.intersect(scene.triangles, ray, 0.0, 1e300, from);
+    if (!hit) return Spectrum(0.0);
+    const Triangle& tri = scene.triangles[hit.triangle];
+    const Material& mat = scene.materials[tri.material];
+    if (!hit.front && !mat.double_sided) return Spectrum(0.0);
     const Vec3 x = ray.origin + ray.dir * hit.t;
-    l += mat.base_color / kPi * footprints.irradiance(scene, hit.triangle, x, hit.front);
+    if (mat.kind == MaterialKind::Mirror) {
+      const Vec3 n = tri.normal();
+      throughput *= mat.base_color;
+      ray = {x, ray.dir - n * (2.0 * glm::dot(ray.dir, n) / glm::dot(n, n))};
+      from = hit.triangle;
+      continue;
+    }
+    Spectrum l = mat.emission;
+    if (mat.kind == MaterialKind::Diffuse)
+      l += mat.base_color / kPi * footprints.irradiance(scene, hit.triangle, x, hit.front);
+    return throughput * l;
   }
-  return l;
+  return Spectrum(0.0);
 }
 
 }  // namespace

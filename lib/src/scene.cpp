@@ -15,11 +15,11 @@ constexpr double kMinConeCosineGap = 1e-3;
 
 }  // namespace
 
-double Light::falloff(const Vec3& unit_dir) const {
+double Light::falloff(const Vec3& unit_dir, const Vec3& axis) const {
   if (kind != LightKind::Spot) return 1.0;
   const double co = std::cos(outer_cone), ci = std::cos(inner_cone);
   const double scale = 1.0 / std::max(kMinConeCosineGap, ci - co);
-  const double t = std::clamp((glm::dot(unit_dir, direction) - co) * scale, 0.0, 1.0);
+  const double t = std::clamp((glm::dot(unit_dir, axis) - co) * scale, 0.0, 1.0);
   return t * t;
 }
 

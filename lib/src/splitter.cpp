@@ -25,9 +25,12 @@ namespace {
 struct Candidate {
   int index;
   const Triangle* tri;
-  std::array<PointPlane, 3> cone;  // side planes of its cone, inside positive
-  Sign apex_side;                  // side of the triangle's plane the apex is on
-  ConvexPolygon clipped;           // the triangle clipped to the beam
+  // The part that can be hit: the triangle itself, or the part of it beyond
+  // the beam's near plane. Positively oriented; it hides what lies behind it.
+  ConvexPolygon occluder;
+  std::vector<PointPlane> cone;  // side planes of the occluder's cone, inside positive
+  Sign apex_side;                // side of the triangle's plane the apex is on
+  ConvexPolygon clipped;         // the occluder clipped to the beam
 };
 
 // Side of p relative to the triangle's plane, measured so that Positive is the
@@ -41,7 +44,7 @@ Sign side_towards_apex(const Candidate& c, const Vec3& p) {
 struct SideCount {
   bool pos = false, neg = false;
 };
-SideCount sides_of(const Candidate& c, const Triangle& t) {
+SideCount sides_of(const Candidate& c, const ConvexPolygon& t) {
   SideCount s;
   for (const Vec3& p : t.v) {
     const Sign x = side_towards_apex(c, p);
@@ -74,7 +77,7 @@ enum class Order { Disjoint, AInFront, BInFront, Split };
 bool cones_disjoint(const Candidate& a, const Candidate& b) {
   for (const PointPlane& plane : a.cone) {
     bool outside = true;
-    for (const Vec3& p : b.tri->v) outside = outside && plane.side(p) != Sign::Positive;
+    for (const Vec3& p : b.occluder.v) outside = outside && plane.side(p) != Sign::Positive;
     if (outside) return true;
   }
   return false;
@@ -103,20 +106,20 @@ bool coplanar_disjoint(const Triangle& a, const Triangle& b) {
   return separated_by(a, b) || separated_by(b, a);
 }
 
-// Depth order of candidates a and b over their common part, from the input
-// triangles alone (so every piece of b gets the same answer). Pairs that cannot
+// Depth order of candidates a and b over their common part, from their
+// occluders alone (so every piece of b gets the same answer). Pairs that cannot
 // overlap are told apart first: splitting by a plane they merely touch would
 // only cut rounding-sized slivers.
 Order depth_order(const Candidate& a, const Candidate& b) {
   if (cones_disjoint(a, b) || cones_disjoint(b, a)) return Order::Disjoint;
-  const SideCount a_vs_b = sides_of(b, *a.tri);
+  const SideCount a_vs_b = sides_of(b, a.occluder);
   if (!a_vs_b.pos && !a_vs_b.neg) {
     if (coplanar_disjoint(*a.tri, *b.tri)) return Order::Disjoint;
     return a.index < b.index ? Order::AInFront : Order::BInFront;
   }
   if (!a_vs_b.neg) return Order::AInFront;
   if (!a_vs_b.pos) return Order::BInFront;
-  const SideCount b_vs_a = sides_of(a, *b.tri);
+  const SideCount b_vs_a = sides_of(a, b.occluder);
   if (!b_vs_a.pos) return Order::AInFront;
   if (!b_vs_a.neg) return Order::BInFront;
   return Order::Split;
@@ -142,7 +145,7 @@ bool may_overlap(const ConvexPolygon& piece, const Candidate& a) {
 
 void beam_candidates(std::span<const Triangle> triangles, const Bvh& bvh, const Beam& beam,
                      std::vector<int>& out) {
-  bvh.query_cone(triangles, beam.apex, beam.base(), out);
+  bvh.query_cone(triangles, beam.apex, beam.base(), beam.near ? &*beam.near : nullptr, out);
 }
 
 SplitResult split_beam(std::span<const Triangle> triangles, std::span<const int> candidate_ids,
@@ -160,13 +163,23 @@ SplitResult split_beam(std::span<const Triangle> triangles, std::span<const int>
     const Sign s = orient3d(apex, t.v[0], t.v[1], t.v[2]);
     if (s == Sign::Zero) continue;
     // orient3d(v0, v1, v2, apex) is an odd permutation of s.
-    Candidate c{index, &t, {}, -s, {}};
-    for (int i = 0; i < 3; ++i) {
-      const PointPlane p{apex, t.v[i], t.v[(i + 1) % 3]};
-      c.cone[i] = s == Sign::Positive ? p : p.flipped();
+    Candidate c{index, &t, {}, {}, -s, {}};
+    c.occluder.v.assign(t.v, t.v + 3);
+    if (s == Sign::Negative) std::swap(c.occluder.v[1], c.occluder.v[2]);  // positively oriented
+    if (beam.near) {
+      // Only what lies strictly beyond the near plane: a triangle on it (the
+      // mirror itself, its coplanar neighbours) or behind it takes no part.
+      const Sign s0 = beam.near->side(t.v[0]), s1 = beam.near->side(t.v[1]), s2 = beam.near->side(t.v[2]);
+      if (s0 != Sign::Positive && s1 != Sign::Positive && s2 != Sign::Positive) continue;
+      if (s0 == Sign::Negative || s1 == Sign::Negative || s2 == Sign::Negative) {
+        c.occluder = clip(c.occluder, *beam.near);
+        normalise_against(c.occluder, apex);
+        if (c.occluder.empty()) continue;
+      }
     }
-    c.clipped.v.assign(t.v, t.v + 3);
-    if (s == Sign::Negative) std::swap(c.clipped.v[1], c.clipped.v[2]);  // positively oriented
+    const std::size_t n = c.occluder.v.size();
+    for (std::size_t i = 0; i < n; ++i) c.cone.push_back({apex, c.occluder.v[i], c.occluder.v[(i + 1) % n]});
+    c.clipped = c.occluder;
     for (std::size_t i = 0; i < beam.sides() && !c.clipped.empty(); ++i)
       c.clipped = clip(c.clipped, beam.side(i));
     normalise_against(c.clipped, apex);

@@ -7,6 +7,7 @@
 #include "frustra/spectrum.h"
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 namespace frustra {
@@ -21,10 +22,17 @@ struct Beam {
   // reused, so the side planes are exact functions of stored doubles and two
   // beams sharing a side share it bit for bit.
   std::vector<Vec3> corners;
+  // The surface the beam left (a mirror's plane), oriented so that the beam
+  // travels into its positive side: only geometry strictly beyond it can be hit.
+  // None for primary beams, whose apex is the light itself.
+  std::optional<PointPlane> near;
   int light = 0;
-  // Radiant intensity of the light about the apex, W/sr per band, before the
-  // light's own angular falloff (see Light::falloff).
+  // Radiant intensity about the apex, W/sr per band, before the light's own
+  // angular falloff: the light's, times the reflectances met on the way.
   Spectrum intensity{0.0};
+  // The light's spot axis as seen in this beam's frame (each mirror reflects
+  // it), so that the falloff of a direction w here is f(axis . w).
+  Vec3 axis{0.0, 0.0, -1.0};
   std::int64_t id = 0;
   std::int64_t parent = -1;
   int generation = 0;   // depth in the beam tree (primary = 0)

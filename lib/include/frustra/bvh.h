@@ -43,8 +43,10 @@ class Bvh {
   // wholly outside one side plane (orient3d on its corners), or beyond an
   // axis-aligned plane the cone never crosses (compared on stored coordinates).
   // Conservative: no triangle that touches the cone is missed.
+  // With `near`, boxes and triangles wholly on its non-positive side are left
+  // out too (the beam cannot reach them).
   void query_cone(std::span<const Triangle> triangles, const Vec3& apex, const ConvexPolygon& section,
-                  std::vector<int>& out) const;
+                  const PointPlane* near, std::vector<int>& out) const;
 
  private:
   struct Node {

@@ -16,9 +16,10 @@ namespace frustra {
 // their side planes exactly, so no direction is lost or counted twice.
 std::vector<Beam> primary_beams(const Light& light, int light_index);
 
-// Integral of the light's angular falloff over the directions from `apex`
-// through `poly` (steradians; the solid angle for a point light). The light's
-// flux through the polygon is intensity times this.
-double falloff_solid_angle(const Light& light, const ConvexPolygon& poly, const Vec3& apex);
+// Integral of the light's angular falloff, about `axis`, over the directions
+// from `apex` through `poly` (steradians; the solid angle for a point light).
+// The flux of a beam through the polygon is its intensity times this.
+double falloff_solid_angle(const Light& light, const Vec3& axis, const ConvexPolygon& poly,
+                           const Vec3& apex);
 
 }  // namespace frustra

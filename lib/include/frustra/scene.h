@@ -41,7 +41,9 @@ struct Light {
 
   // Spot falloff factor in [0, 1] for a unit direction leaving the light, by
   // glTF's formula (smooth between the inner and the outer cone). 1 for points.
-  double falloff(const Vec3& unit_dir) const;
+  double falloff(const Vec3& unit_dir) const { return falloff(unit_dir, direction); }
+  // The same about another axis: the spot axis as a mirror image sees it.
+  double falloff(const Vec3& unit_dir, const Vec3& axis) const;
   // Radiant flux, W per band.
   Spectrum flux() const;
 };

@@ -1,6 +1,7 @@
 // The light pass: primary beams of every light are split against the scene,
-// depth first, and each fragment's light is booked (deposited as a footprint,
-// absorbed or escaped) in the ledger.
+// depth first; each fragment's light is deposited as a footprint (diffuse),
+// reflected as a child beam (mirror) or absorbed, and every ending is booked in
+// the ledger.
 #pragma once
 
 #include "frustra/footprints.h"
@@ -15,6 +16,12 @@
 namespace frustra {
 
 struct TraceOptions {
+  // A beam whose flux falls below this fraction of its light's flux is culled
+  // (booked as culled in the ledger).
+  double min_flux = 1e-6;
+  // Beams of a greater generation (bounces) than this are not traced (booked
+  // as truncated): mirror loops end here.
+  int max_depth = 64;
   // A beam with more candidate triangles than this is quartered (up to
   // max_subdivision times) before it is split: it keeps the per-beam work
   // bounded so that cost follows the visible fragments, not the scene size.
@@ -31,7 +38,11 @@ struct TraceStats {
   std::uint64_t candidates = 0;   // candidate triangles over all splits
   std::uint64_t fragments = 0;
   std::uint64_t escaped_pieces = 0;
-  std::uint64_t specular_fragments = 0;  // mirror/glass fragments (not traced on yet)
+  std::uint64_t reflected = 0;           // child beams spawned by mirrors
+  std::uint64_t culled = 0;              // beams below the flux threshold
+  std::uint64_t truncated = 0;           // beams beyond the depth cap
+  int max_generation = 0;                // deepest beam traced
+  std::uint64_t specular_fragments = 0;  // glass fragments (not traced on yet)
   std::uint64_t predicate_calls = 0;
   std::uint64_t filter_failures = 0;
   double seconds = 0.0;

@@ -1,0 +1,107 @@
+#include "frustra/gltf_loader.h"
+#include "frustra/image_io.h"
+#include "frustra/renderer.h"
+#include "frustra/tracer.h"
+#include "support/scene_builder.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+namespace frustra {
+namespace {
+
+using testing::add_material;
+using testing::add_point_light;
+using testing::add_quad;
+using testing::data_dir;
+
+// Rectangle [x0, x1] x [z0, z1] at depth h below a point over the origin.
+double rect_solid_angle(double x0, double x1, double z0, double z1, double h) {
+  auto f = [h](double x, double z) { return std::atan(x * z / (h * std::sqrt(h * h + x * x + z * z))); };
+  return f(x1, z1) - f(x0, z1) - f(x1, z0) + f(x0, z0);
+}
+
+// Issue 3, test 1 (mirror half): floor, box and a tilted mirror against the
+// independent reference, over its mask.
+TEST(Mirror, MirrorShadowMatchesReference) {
+  const Scene scene = load_gltf(data_dir() + "/refs/s3_mirror_shadow.gltf");
+  const LightTransport t = trace_lights(scene);
+  EXPECT_GT(t.stats.reflected, 0u);
+  const FootprintIndex index(t.footprints, scene.triangles);
+  RenderOptions ro;
+  ro.width = 320;
+  const Film ours = render_camera(scene, index, ro);
+  const Film ref = read_exr(data_dir() + "/refs/s3_mirror_shadow.exr");
+  int w, h;
+  const auto mask = read_png_gray(data_dir() + "/refs/s3_mirror_shadow_mask.png", w, h);
+  const FilmDifference d = compare(ours, ref, mask);
+  std::printf("mirror_shadow vs reference: rel_rmse=%.4f rel_bias=%.5f (reference noise 0.0063)\n",
+              d.rel_rmse, d.rel_bias);
+  EXPECT_LE(d.rel_rmse, 0.03);
+  EXPECT_LE(std::abs(d.rel_bias), 0.01);
+  EXPECT_LE(t.ledger.total().rel_imbalance(), 1e-12);
+}
+
+// Two facing mirrors x = -1 and x = +1 (their lower edges touching the floor's),
+// a point light between them at the origin, the floor y = -h between them. The
+// images of the light sit at x = 2k after |k| reflections, so the floor
+// receives sum_k R^|k| I omega_k, omega_k its solid angle seen from (2k, 0, 0).
+Scene corridor(double reflectance, double h, double z) {
+  Scene s;
+  const int white = add_material(s, Spectrum(0.8));
+  const int mirror = add_material(s, Spectrum(reflectance), MaterialKind::Mirror);
+  add_quad(s, {-1, -h, -z}, {-1, -h, z}, {1, -h, z}, {1, -h, -z}, white);
+  add_quad(s, {1, -h, -z}, {1, -h, z}, {1, 1, z}, {1, 1, -z}, mirror);     // faces -x
+  add_quad(s, {-1, -h, -z}, {-1, 1, -z}, {-1, 1, z}, {-1, -h, z}, mirror);  // faces +x
+  add_point_light(s, {0, 0, 0}, Spectrum(1.0));
+  s.finalise();
+  return s;
+}
+
+TEST(Mirror, FacingMirrorsFollowTheGeometricSeries) {
+  const double h = 0.5, z = 3.0, r = 0.9;
+  const Scene s = corridor(r, h, z);
+  TraceOptions opt;
+  opt.min_flux = 0.0;  // only the depth cap ends beams, as in the series below
+  opt.max_depth = 64;
+  const LightTransport t = trace_lights(s, opt);
+  double series = 0.0;
+  for (int k = -64; k <= 64; ++k)
+    series += std::pow(r, std::abs(k)) * rect_solid_angle(-1 - 2.0 * k, 1 - 2.0 * k, -z, z, h);
+  const LedgerEntry e = t.ledger.total();
+  EXPECT_NEAR(e.deposited.x, series, 1e-6 * series);
+  EXPECT_LE(e.rel_imbalance(), 1e-9);
+  EXPECT_GT(sum(e.truncated), 0.0);
+  EXPECT_EQ(t.stats.max_generation, 64);
+}
+
+TEST(Mirror, PerfectMirrorLoopEndsAtTheDepthCap) {
+  const Scene s = corridor(1.0, 0.5, 3.0);
+  TraceOptions opt;
+  opt.max_depth = 40;
+  const LightTransport t = trace_lights(s, opt);
+  const LedgerEntry e = t.ledger.total();
+  EXPECT_GT(sum(e.truncated), 0.0);
+  EXPECT_GT(t.stats.truncated, 0u);
+  EXPECT_EQ(sum(e.absorbed), 0.0);  // reflectance 1 loses nothing
+  EXPECT_LE(e.rel_imbalance(), 1e-9);
+  EXPECT_LE(t.stats.max_generation, 40);
+}
+
+// The flux threshold ends the series early and books what it drops as culled.
+TEST(Mirror, FluxThresholdCullsAndBalances) {
+  const Scene s = corridor(0.5, 0.5, 3.0);
+  TraceOptions opt;
+  opt.min_flux = 1e-4;
+  const LightTransport t = trace_lights(s, opt);
+  const LedgerEntry e = t.ledger.total();
+  EXPECT_GT(sum(e.culled), 0.0);
+  EXPECT_EQ(sum(e.truncated), 0.0);
+  EXPECT_LE(e.rel_imbalance(), 1e-9);
+  EXPECT_LT(t.stats.max_generation, 20);
+}
+
+}  // namespace
+}  // namespace frustra
