@@ -48,6 +48,19 @@ int main(int argc, char** argv) {
                                              "and lux, at 683 lm/W) or radiometric (W/sr, W/m^2)")
       ->check(CLI::IsMember({"photometric", "radiometric"}))
       ->capture_default_str();
+  frustra::TraceOptions trace;
+  cli.add_option("--max-depth", trace.max_depth, "bounces after which a beam is truncated")
+      ->check(CLI::Range(0, 100000))->capture_default_str();
+  cli.add_option("--min-flux", trace.min_flux, "fraction of its light's flux below which a beam is culled")
+      ->check(CLI::Range(0.0, 1.0))->capture_default_str();
+  cli.add_option("--tolerance", trace.tolerance,
+                 "refraction: largest angular error (radians) of a refracted beam's fitted apex, "
+                 "and largest Fresnel spread over it, before its fragment is subdivided")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  std::string glass = "auto";
+  cli.add_option("--glass", glass, "auto: glass without KHR_materials_volume is a thin sheet; "
+                                   "solid: every glass material is a solid")
+      ->check(CLI::IsMember({"auto", "solid"}))->capture_default_str();
   cli.add_flag("-q,--quiet", quiet, "no progress bars");
   try {
     cli.parse(argc, argv);
@@ -67,16 +80,13 @@ int main(int argc, char** argv) {
     const frustra::Camera& cam = scene.camera(camera);  // fail before the light pass
     const double load_s = seconds_since(t_load);
 
-    frustra::TraceOptions trace;
     trace.threads = threads;
+    trace.solid_glass = glass == "solid";
     frustra::app::ProgressBar light_bar("light pass", !quiet);
     trace.progress = [&](double f) { light_bar.update(f); };
     const frustra::LightTransport transport = frustra::trace_lights(scene, trace);
     light_bar.finish();
     for (const std::string& w : transport.stats.warnings) std::cerr << "warning: " << w << "\n";
-    if (transport.stats.specular_fragments > 0)
-      std::cerr << "warning: " << scene_path << ": mirror and glass surfaces are not traced yet; "
-                << "the light reaching them is booked as absorbed\n";
 
     frustra::RenderOptions render;
     render.width = width;
@@ -102,10 +112,12 @@ int main(int argc, char** argv) {
 
     const auto& st = transport.stats;
     std::fprintf(stderr,
-                 "frustra: %zu triangles, %llu beams split (%llu quartered), %llu fragments, "
-                 "%zu footprints; load %.2f s, light pass %.2f s, camera pass %.2f s (%dx%d, %d spp)\n",
+                 "frustra: %zu triangles, %llu beams split (%llu quartered, %llu reflected, %llu "
+                 "refracted, depth %d), %llu fragments, %zu footprints; load %.2f s, light pass "
+                 "%.2f s, camera pass %.2f s (%dx%d, %d spp)\n",
                  scene.triangles.size(), (unsigned long long)st.beams,
-                 (unsigned long long)st.subdivided, (unsigned long long)st.fragments,
+                 (unsigned long long)st.subdivided, (unsigned long long)st.reflected,
+                 (unsigned long long)st.refracted, st.max_generation, (unsigned long long)st.fragments,
                  transport.footprints.size(), load_s, st.seconds, cam_s, film.width, film.height,
                  nx * ny);
     std::fprintf(stderr, "predicates: %llu calls, %llu decided by exact arithmetic\n",

@@ -14,6 +14,7 @@ add_library(frustra SHARED
   src/gltf_loader.cpp
   src/bvh.cpp
   src/lights.cpp
+  src/optics.cpp
   src/splitter.cpp
   src/ledger.cpp
   src/footprints.cpp

@@ -99,7 +99,7 @@ Spectrum FootprintIndex::irradiance(const Scene& scene, int tri, const Vec3& x, 
     const double r2 = glm::dot(d, d);
     const double r = std::sqrt(r2);
     const double cos_theta = std::abs(glm::dot(n, d)) / (n_len * r);
-    const double fall = scene.lights[f.light].falloff(d / r, f.axis);
+    const double fall = f.axis ? scene.lights[f.light].falloff(d / r, *f.axis) : 1.0;
     e += f.intensity * (fall * cos_theta / r2);
   }
   return e;

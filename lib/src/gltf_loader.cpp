@@ -281,6 +281,10 @@ void Loader::load_materials() {
     if (transmission >= 1.0 && roughness <= kSmoothRoughness) {
       mat.kind = MaterialKind::Glass;
       mat.thin_walled = !volume;
+      if (!volume)
+        warn(element + " ('" + mat.name + "'): glass without KHR_materials_volume is a thin sheet "
+             "(light passes undeviated); give the material a thickness (KHR_materials_volume "
+             "thicknessFactor > 0) or run with --glass solid to make it a refracting solid");
     } else if (metallic >= 1.0 && transmission == 0.0 && roughness <= kSmoothRoughness) {
       mat.kind = MaterialKind::Mirror;
     } else if ((metallic >= 1.0 && roughness < 1.0) || transmission > 0.0) {

@@ -20,7 +20,7 @@ Beam make_beam(const Light& light, int light_index, std::vector<Vec3> corners) {
   b.corners = std::move(corners);
   b.light = light_index;
   b.intensity = light.intensity;
-  b.axis = light.direction;
+  if (light.kind == LightKind::Spot) b.axis = light.direction;
   b.kind = BeamKind::Primary;
   return b;
 }
@@ -169,9 +169,9 @@ std::vector<Beam> primary_beams(const Light& light, int light_index) {
   return beams;
 }
 
-double falloff_solid_angle(const Light& light, const Vec3& axis, const ConvexPolygon& poly,
-                           const Vec3& apex) {
-  if (light.kind == LightKind::Spot) return spot_integral(light, axis, poly, apex);
+double falloff_solid_angle(const Light& light, const std::optional<Vec3>& axis,
+                           const ConvexPolygon& poly, const Vec3& apex) {
+  if (light.kind == LightKind::Spot && axis) return spot_integral(light, *axis, poly, apex);
   return solid_angle(poly, apex);
 }
 

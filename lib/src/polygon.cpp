@@ -126,6 +126,23 @@ bool cone_contains_half_open(const ConvexPolygon& poly, const Vec3& apex, const 
   return n >= 3;
 }
 
+std::vector<ConvexPolygon> subdivide(const ConvexPolygon& poly) {
+  std::vector<ConvexPolygon> out;
+  const auto& v = poly.v;
+  if (v.size() > 3) {
+    for (std::size_t i = 1; i + 1 < v.size(); ++i) out.push_back({{v[0], v[i], v[i + 1]}});
+    return out;
+  }
+  if (v.size() < 3) return out;
+  // IEEE addition commutes, so (a + b) / 2 is the same from either side.
+  const Vec3 ab = (v[0] + v[1]) * 0.5, bc = (v[1] + v[2]) * 0.5, ca = (v[2] + v[0]) * 0.5;
+  out.push_back({{v[0], ab, ca}});
+  out.push_back({{ab, v[1], bc}});
+  out.push_back({{ca, bc, v[2]}});
+  out.push_back({{ab, bc, ca}});
+  return out;
+}
+
 double solid_angle(const Vec3& apex, const Vec3& a, const Vec3& b, const Vec3& c) {
   const Vec3 r1 = a - apex, r2 = b - apex, r3 = c - apex;
   const double l1 = glm::length(r1), l2 = glm::length(r2), l3 = glm::length(r3);

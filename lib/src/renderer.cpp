@@ -1,10 +1,12 @@
 #include "frustra/renderer.h"
 
 #include "frustra/camera.h"
+#include "frustra/optics.h"
 
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <optional>
@@ -12,32 +14,55 @@
 namespace frustra {
 namespace {
 
-// Camera rays follow mirrors up to this many bounces; what lies beyond is black.
+// Camera rays follow mirrors and glass up to this many bounces, and drop
+// branches whose weight falls below kMinCameraWeight; what lies beyond is black.
 constexpr int kMaxCameraBounces = 16;
+constexpr double kMinCameraWeight = 1e-4;
 
-// Radiance reaching the camera along `ray`: light -> (mirror)* -> diffuse
-// surface -> (mirror)* -> camera.
-Spectrum radiance(const Scene& scene, const FootprintIndex& footprints, Ray ray) {
-  Spectrum throughput(1.0);
-  int from = -1;  // the triangle the ray leaves
-  for (int bounce = 0; bounce <= kMaxCameraBounces; ++bounce) {
+// Radiance reaching the camera along `ray`: light -> (mirror | glass)* ->
+// diffuse surface -> (mirror | glass)* -> camera. Glass splits the ray into
+// its Fresnel-weighted reflection and refraction.
+Spectrum radiance(const Scene& scene, const FootprintIndex& footprints, Ray ray, Spectrum weight,
+                  int bounces, int from) {
+  for (; bounces <= kMaxCameraBounces && std::max({weight.x, weight.y, weight.z}) >= kMinCameraWeight;
+       ++bounces) {
     const RayHit hit = scene.bvh.intersect(scene.triangles, ray, 0.0, 1e300, from);
     if (!hit) return Spectrum(0.0);
     const Triangle& tri = scene.triangles[hit.triangle];
     const Material& mat = scene.materials[tri.material];
-    if (!hit.front && !mat.double_sided) return Spectrum(0.0);
+    const bool glass = mat.kind == MaterialKind::Glass;
+    if (!hit.front && !mat.double_sided && !glass) return Spectrum(0.0);
     const Vec3 x = ray.origin + ray.dir * hit.t;
+    const Vec3 n = tri.normal();
     if (mat.kind == MaterialKind::Mirror) {
-      const Vec3 n = tri.normal();
-      throughput *= mat.base_color;
-      ray = {x, ray.dir - n * (2.0 * glm::dot(ray.dir, n) / glm::dot(n, n))};
+      weight *= mat.base_color;
+      ray = {x, reflect(ray.dir, n)};
       from = hit.triangle;
       continue;
+    }
+    if (glass) {
+      const Vec3 d = glm::normalize(ray.dir);
+      const Vec3 facing = glm::normalize(hit.front ? n : -n);
+      const double cos_i = -glm::dot(d, facing);
+      if (mat.thin_walled) {
+        const double r = fresnel_thin_sheet(cos_i, mat.ior);
+        const Spectrum reflected = radiance(scene, footprints, {x, reflect(d, n)}, weight * r, bounces + 1, hit.triangle);
+        weight *= 1.0 - r;
+        ray = {x, d};
+        from = hit.triangle;
+        return reflected + radiance(scene, footprints, ray, weight, bounces + 1, from);
+      }
+      const double n1 = hit.front ? 1.0 : mat.ior, n2 = hit.front ? mat.ior : 1.0;
+      const double r = fresnel_dielectric(cos_i, n1, n2);
+      const std::optional<Vec3> t = refract(d, facing, n1, n2);
+      const Spectrum reflected = radiance(scene, footprints, {x, reflect(d, n)}, weight * r, bounces + 1, hit.triangle);
+      if (!t) return reflected;
+      return reflected + radiance(scene, footprints, {x, *t}, weight * (1.0 - r), bounces + 1, hit.triangle);
     }
     Spectrum l = mat.emission;
     if (mat.kind == MaterialKind::Diffuse)
       l += mat.base_color / kPi * footprints.irradiance(scene, hit.triangle, x, hit.front);
-    return throughput * l;
+    return weight * l;
   }
   return Spectrum(0.0);
 }
@@ -66,7 +91,7 @@ Film render_camera(const Scene& scene, const FootprintIndex& footprints,
       for (int sy = 0; sy < ny; ++sy)
         for (int sx = 0; sx < nx; ++sx) {
           const double x = i + (sx + 0.5) / nx, y = j + (sy + 0.5) / ny;
-          sum += radiance(scene, footprints, camera_ray(camera, width, height, x, y));
+          sum += radiance(scene, footprints, camera_ray(camera, width, height, x, y), Spectrum(1.0), 0, -1);
         }
       film.at(i, j) = sum / double(nx * ny);
     }

@@ -6,12 +6,15 @@
 #include "frustra/tracer.h"
 
 #include "frustra/lights.h"
+#include "frustra/optics.h"
 #include "frustra/splitter.h"
 
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <chrono>
 #include <mutex>
 
@@ -35,47 +38,57 @@ struct BeamResult {
     stats.culled += o.stats.culled;
     stats.truncated += o.stats.truncated;
     stats.max_generation = std::max(stats.max_generation, o.stats.max_generation);
-    stats.specular_fragments += o.stats.specular_fragments;
+    stats.refracted += o.stats.refracted;
     stats.predicate_calls += o.stats.predicate_calls;
     stats.filter_failures += o.stats.filter_failures;
   }
 };
 
-// Four children of a triangular beam, through the midpoints of its corners.
-// They keep the beam's id: quartering is how the split bounds its work, not a
-// new generation of light. The midpoint of a shared side is computed the same
-// way by both beams that share it (addition is commutative in IEEE
-// arithmetic), so the children of neighbouring beams still share their sides
-// bit for bit. A polygonal beam (a reflection through a fragment) is first cut
-// into a fan of triangles.
+// The children of a beam with too many candidates: its section subdivided
+// (see polygon.h). They keep the beam's id: quartering is how the split bounds
+// its work, not a new generation of light. Neighbouring beams cut a shared side
+// at the same midpoint, so their children still share sides bit for bit.
 std::vector<Beam> subdivide(const Beam& beam) {
   std::vector<Beam> children;
-  auto child = [&](std::vector<Vec3> corners) {
+  for (ConvexPolygon& piece : subdivide(beam.base())) {
     Beam c = beam;
-    c.corners = std::move(corners);
+    c.corners = std::move(piece.v);
     c.subdivision = beam.subdivision + 1;
     children.push_back(std::move(c));
-  };
-  if (beam.sides() > 3) {
-    for (std::size_t i = 1; i + 1 < beam.sides(); ++i)
-      child({beam.corners[0], beam.corners[i], beam.corners[i + 1]});
-    return children;
   }
-  const Vec3 &a = beam.corners[0], &b = beam.corners[1], &c = beam.corners[2];
-  const Vec3 ab = (a + b) * 0.5, bc = (b + c) * 0.5, ca = (c + a) * 0.5;
-  child({a, ab, ca});
-  child({ab, b, bc});
-  child({ca, bc, c});
-  child({ab, bc, ca});
   return children;
+}
+
+// A fragment becomes the section of a child beam seen from a new apex. Two
+// constructed vertices that stand for one point (three cutting planes through
+// nearly one line) are rounding apart, and from the new apex the tiny edge
+// between them can point any way, even make the polygon wind twice. They are
+// merged when closer than this fraction of the section's size: a clean-up of a
+// new construction, which moves the child's boundary by no more than that.
+constexpr double kSectionMergeFraction = 1e-9;
+
+void clean_section(ConvexPolygon& section, const Vec3& apex) {
+  const Bounds3 b = section.bounds();
+  const double size = glm::length(b.hi - b.lo);
+  std::vector<Vec3> kept;
+  for (const Vec3& p : section.v)
+    if (kept.empty() || glm::length(p - kept.back()) > kSectionMergeFraction * size) kept.push_back(p);
+  while (kept.size() > 1 && glm::length(kept.front() - kept.back()) <= kSectionMergeFraction * size)
+    kept.pop_back();
+  section.v = std::move(kept);
+  normalise_against(section, apex);
+  // Strictly left turns everywhere and a positive fan from the first vertex:
+  // convex and winding once. Anything else is degenerate and carries nothing.
+  for (std::size_t i = 1; i + 1 < section.v.size(); ++i)
+    if (orient3d(apex, section.v[0], section.v[i], section.v[i + 1]) != Sign::Positive) {
+      section.v.clear();
+      return;
+    }
 }
 
 // Mirror image of p in the plane through `o` with normal n.
 Vec3 reflect_point(const Vec3& p, const Vec3& o, const Vec3& n) {
   return p - n * (2.0 * glm::dot(p - o, n) / glm::dot(n, n));
-}
-Vec3 reflect_direction(const Vec3& d, const Vec3& n) {
-  return d - n * (2.0 * glm::dot(d, n) / glm::dot(n, n));
 }
 
 class LightPass {
@@ -85,21 +98,28 @@ class LightPass {
     for (double f : light_flux_) total_flux_ += f;
   }
 
-  BeamResult process(const Beam& beam) {
+  // `parent_candidates`: how many candidates the beam this one was quartered
+  // from had (0 for a beam that is not a quarter). Quartering stops when it no
+  // longer thins the candidates out: a sliver of a beam along many triangles
+  // keeps them all however often it is cut.
+  BeamResult process(const Beam& beam, std::size_t parent_candidates = 0) {
     const PredicateStats before = predicate_stats();
     BeamResult out;
     std::vector<int> candidates;
     beam_candidates(scene_.triangles, scene_.bvh, beam, candidates);
-    if (int(candidates.size()) > options_.max_candidates && beam.subdivision < options_.max_subdivision) {
+    const bool progress = parent_candidates == 0 || candidates.size() < parent_candidates;
+    if (int(candidates.size()) > options_.max_candidates && beam.subdivision < options_.max_subdivision &&
+        progress) {
       count_predicates(before, out);
       const std::vector<Beam> children = subdivide(beam);
       std::vector<BeamResult> parts(children.size());
-      tbb::parallel_for(std::size_t(0), children.size(), [&](std::size_t i) { parts[i] = process(children[i]); });
+      tbb::parallel_for(std::size_t(0), children.size(),
+                        [&](std::size_t i) { parts[i] = process(children[i], candidates.size()); });
       out.stats.subdivided = 1;
       for (BeamResult& p : parts) out.append(std::move(p));
       return out;
     }
-    std::vector<Beam> reflected;
+    std::vector<Beam> reflected;  // every child beam: reflected and refracted
     split_and_book(beam, candidates, out, reflected);
     count_predicates(before, out);
     if (!reflected.empty()) {
@@ -121,52 +141,158 @@ class LightPass {
     return beam.intensity * falloff_solid_angle(scene_.lights[beam.light], beam.axis, poly, beam.apex);
   }
 
-  // A mirror fragment: the child beam leaves the mirror image of the apex
-  // through the fragment, or ends here (culled, truncated) and is booked so.
-  // Returns the flux that ended here (what the child carries ends later).
-  double reflect(const Beam& beam, const Fragment& frag, const Material& mat, const Spectrum& flux,
-               BeamResult& out, std::vector<Beam>& reflected) {
-    const Triangle& tri = scene_.triangles[frag.triangle];
-    const Spectrum kept = flux * mat.base_color;
-    out.ledger.absorbed += flux - kept;
-    if (sum(kept) < options_.min_flux * light_flux_[beam.light] || sum(kept) == 0.0) {
+  // Whether a child carrying `kept` may be traced; if not it ends here, booked
+  // as culled (below the flux threshold) or truncated (beyond the depth cap).
+  // `whole` is the fraction of its fragment's flux that the child's piece
+  // holds: a fragment cut up for accuracy is judged as the one beam it is.
+  bool admit(const Beam& parent, const Spectrum& kept, double whole, BeamResult& out) const {
+    if (sum(kept) <= 0.0 || sum(kept) < whole * options_.min_flux * light_flux_[parent.light]) {
       out.ledger.culled += kept;
       ++out.stats.culled;
-      return sum(flux);
+      return false;
     }
-    if (beam.generation + 1 > options_.max_depth) {
+    if (parent.generation + 1 > options_.max_depth) {
       out.ledger.truncated += kept;
       ++out.stats.truncated;
-      return sum(flux);
+      return false;
     }
-    const Vec3 n = tri.normal();
+    return true;
+  }
+
+  // A child beam from `apex` through `section` (positively oriented from the
+  // parent's apex), beyond the plane of `tri`: on the parent's side of it when
+  // reflected, on the far side when transmitted, carrying the flux `kept` with
+  // the per-band shape of `intensity`. False (and nothing spawned) when the
+  // section is degenerate as seen from the new apex.
+  bool spawn(const Beam& parent, const Vec3& apex, ConvexPolygon section, const Triangle& tri,
+             bool parent_on_front, BeamKind kind, const Spectrum& intensity,
+             const std::optional<Vec3>& axis, const Spectrum& kept, std::vector<Beam>& children) const {
+    // Seen from a mirror image the section's orientation reverses.
+    if (kind == BeamKind::Reflected) std::reverse(section.v.begin(), section.v.end());
+    clean_section(section, apex);
+    if (section.empty()) return false;
     Beam child;
-    child.apex = reflect_point(beam.apex, tri.v[0], n);
-    // Seen from the image, the fragment's orientation reverses.
-    child.corners.assign(frag.polygon.v.rbegin(), frag.polygon.v.rend());
-    ConvexPolygon section{child.corners};
-    normalise_against(section, child.apex);
-    if (section.empty()) {  // degenerate as seen from the image: nothing to carry
+    child.apex = apex;
+    child.corners = std::move(section.v);
+    PointPlane near{tri.v[0], tri.v[1], tri.v[2]};
+    const bool toward_front = (kind == BeamKind::Reflected) == parent_on_front;
+    child.near = toward_front ? near : near.flipped();
+    child.light = parent.light;
+    child.axis = axis;
+    child.intensity = intensity;
+    // The child carries exactly what its parent booked for it: rescale for the
+    // rounding between the section as the parent and as the child measure it.
+    const double carried = sum(flux_through(child, child.base()));
+    if (!(carried > 0.0)) return false;
+    child.intensity *= sum(kept) / carried;
+    child.id = parent.id;
+    child.parent = parent.id;
+    child.generation = parent.generation + 1;
+    child.kind = kind;
+    children.push_back(std::move(child));
+    return true;
+  }
+
+  // Sends `kept` of a fragment's flux on as the mirror reflection of `beam` in
+  // the plane of `tri`, or books it as ended. Returns the flux that ended here.
+  double reflect_piece(const Beam& beam, const ConvexPolygon& piece, const Triangle& tri, bool front,
+                       const Spectrum& factor, const Spectrum& flux, double whole, BeamResult& out,
+                       std::vector<Beam>& children) const {
+    const Spectrum kept = flux * factor;
+    if (!admit(beam, kept, whole, out)) return sum(kept);
+    const Vec3 n = tri.normal();
+    std::optional<Vec3> axis;
+    if (beam.axis) axis = frustra::reflect(*beam.axis, n);
+    const Vec3 image = reflect_point(beam.apex, tri.v[0], n);
+    if (!spawn(beam, image, piece, tri, front, BeamKind::Reflected, beam.intensity * factor, axis, kept,
+               children)) {
+      out.ledger.culled += kept;  // degenerate as seen from the image: nothing to carry
+      ++out.stats.culled;
+      return sum(kept);
+    }
+    ++out.stats.reflected;
+    out.stats.max_generation = std::max(out.stats.max_generation, beam.generation + 1);
+    return 0.0;
+  }
+
+  // A glass fragment: Fresnel split into a reflected and a refracted child.
+  // Refracted corner rays do not meet in one point; the child's apex is the
+  // least-squares fit, and the piece is subdivided while the fit's angular error
+  // or the spread of the Fresnel factor over it exceeds the tolerance.
+  double refract_piece(const Beam& beam, const ConvexPolygon& piece, const Triangle& tri, bool front,
+                       const Material& mat, int depth, double fragment_flux, BeamResult& out,
+                       std::vector<Beam>& children) {
+    const Spectrum flux = flux_through(beam, piece);
+    if (depth == 0) fragment_flux = sum(flux);
+    const double whole = fragment_flux > 0.0 ? sum(flux) / fragment_flux : 1.0;
+    const Vec3 n = glm::normalize(tri.normal());
+    const Vec3 facing = front ? n : -n;  // towards the side the light comes from
+    const bool thin = mat.thin_walled && !options_.solid_glass;
+    const double n1 = thin || front ? 1.0 : mat.ior, n2 = thin || !front ? 1.0 : mat.ior;
+    auto reflectance = [&](const Vec3& d) {
+      const double c = -glm::dot(d, facing);
+      return thin ? fresnel_thin_sheet(c, mat.ior) : fresnel_dielectric(c, n1, n2);
+    };
+    std::vector<Vec3> dirs;
+    double r_min = 1.0, r_max = 0.0;
+    bool any_tir = false, all_tir = true;
+    for (const Vec3& q : piece.v) {
+      const Vec3 d = glm::normalize(q - beam.apex);
+      const double r = reflectance(d);
+      r_min = std::min(r_min, r);
+      r_max = std::max(r_max, r);
+      if (thin) {
+        dirs.push_back(d);
+        all_tir = false;
+        continue;
+      }
+      const std::optional<Vec3> t = frustra::refract(d, facing, n1, n2);
+      any_tir |= !t;
+      all_tir &= !t;
+      if (t) dirs.push_back(*t);
+    }
+    const bool may_subdivide = depth < options_.max_fragment_subdivision;
+    auto split_on = [&]() {
+      double ended = 0.0;
+      for (const ConvexPolygon& sub : subdivide(piece))
+        ended += refract_piece(beam, sub, tri, front, mat, depth + 1, fragment_flux, out, children);
+      return ended;
+    };
+    if (any_tir && !all_tir && may_subdivide) return split_on();
+    const double r = reflectance(glm::normalize(piece.centroid() - beam.apex));
+    if (all_tir || (any_tir && r >= 1.0))
+      return reflect_piece(beam, piece, tri, front, Spectrum(1.0), flux, whole, out, children);
+    double error = 0.0;
+    Vec3 apex = beam.apex;
+    if (!thin && dirs.size() == piece.v.size()) {
+      apex = fit_virtual_apex(piece.v, dirs, error);
+      if (!std::isfinite(apex.x + apex.y + apex.z)) error = kPi;
+    }
+    // The apex misfit relative to the piece's angular size, as the new apex sees it.
+    const double width = std::sqrt(std::max(solid_angle(piece, apex), 1e-300));
+    if ((error > options_.tolerance * width || r_max - r_min > options_.tolerance) && may_subdivide)
+      return split_on();
+    if (!std::isfinite(apex.x + apex.y + apex.z) || any_tir) {
+      // At the subdivision cap with a fit that failed: the centroid's refracted
+      // ray, traced back as far as the parent's apex lies.
+      const Vec3 c = piece.centroid();
+      const std::optional<Vec3> t = frustra::refract(glm::normalize(c - beam.apex), facing, n1, n2);
+      apex = c - (t ? *t : glm::normalize(c - beam.apex)) * glm::length(c - beam.apex);
+    }
+    double ended = reflect_piece(beam, piece, tri, front, Spectrum(r), flux, whole, out, children);
+    const Spectrum kept = flux * (1.0 - r);
+    if (!admit(beam, kept, whole, out)) return ended + sum(kept);
+    // Uniform over the child by construction: its flux over its solid angle.
+    const double omega = solid_angle(piece, apex);
+    if (!(omega > 0.0) || !spawn(beam, apex, piece, tri, front, BeamKind::Refracted, kept / omega,
+                                 std::nullopt, kept, children)) {
       out.ledger.culled += kept;
       ++out.stats.culled;
-      return sum(flux);
+      return ended + sum(kept);
     }
-    child.corners = std::move(section.v);
-    // The mirror's plane, facing the side the light came from and leaves to.
-    PointPlane near{tri.v[0], tri.v[1], tri.v[2]};
-    if (!frag.front) near = near.flipped();
-    child.near = near;
-    child.light = beam.light;
-    child.intensity = beam.intensity * mat.base_color;
-    child.axis = reflect_direction(beam.axis, n);
-    child.id = beam.id;
-    child.parent = beam.id;
-    child.generation = beam.generation + 1;
-    child.kind = BeamKind::Reflected;
-    ++out.stats.reflected;
-    out.stats.max_generation = std::max(out.stats.max_generation, child.generation);
-    reflected.push_back(std::move(child));
-    return sum(flux - kept);
+    ++out.stats.refracted;
+    out.stats.max_generation = std::max(out.stats.max_generation, beam.generation + 1);
+    return ended;
   }
 
   void split_and_book(const Beam& beam, const std::vector<int>& candidates, BeamResult& out,
@@ -194,15 +320,16 @@ class LightPass {
         continue;
       }
       if (mat.kind == MaterialKind::Mirror) {
-        finished += reflect(beam, frag, mat, flux, out, reflected);
+        out.ledger.absorbed += flux * (Spectrum(1.0) - mat.base_color);
+        finished += sum(flux * (Spectrum(1.0) - mat.base_color));
+        finished += reflect_piece(beam, frag.polygon, tri, frag.front, mat.base_color, flux, 1.0, out, reflected);
+        continue;
+      }
+      if (mat.kind == MaterialKind::Glass) {
+        finished += refract_piece(beam, frag.polygon, tri, frag.front, mat, 0, 0.0, out, reflected);
         continue;
       }
       finished += sum(flux);
-      if (mat.kind == MaterialKind::Glass) {
-        ++out.stats.specular_fragments;
-        out.ledger.absorbed += flux;
-        continue;
-      }
       out.ledger.deposited += flux;
       if (current == out.footprints.size() || out.footprints[current].triangle != frag.triangle ||
           out.footprints[current].front != frag.front) {

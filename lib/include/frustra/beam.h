@@ -28,11 +28,13 @@ struct Beam {
   std::optional<PointPlane> near;
   int light = 0;
   // Radiant intensity about the apex, W/sr per band, before the light's own
-  // angular falloff: the light's, times the reflectances met on the way.
+  // angular falloff: the light's, times the reflectances met on the way (for a
+  // refracted beam, its flux over its solid angle: uniform by construction).
   Spectrum intensity{0.0};
-  // The light's spot axis as seen in this beam's frame (each mirror reflects
-  // it), so that the falloff of a direction w here is f(axis . w).
-  Vec3 axis{0.0, 0.0, -1.0};
+  // The spot light's axis as seen in this beam's frame (each mirror reflects
+  // it), so that the falloff of a direction w here is f(axis . w). None when
+  // the intensity is uniform over the beam (point lights, refracted beams).
+  std::optional<Vec3> axis;
   std::int64_t id = 0;
   std::int64_t parent = -1;
   int generation = 0;   // depth in the beam tree (primary = 0)

@@ -13,6 +13,7 @@
 #include "frustra/triangle.h"
 
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -28,7 +29,7 @@ struct Footprint {
   Vec3 apex;
   ConvexPolygon beam_section;         // the beam's corners, for the half-open rule
   Spectrum intensity{0.0};            // W/sr before the light's falloff
-  Vec3 axis{0.0, 0.0, -1.0};          // the falloff's axis in the beam's frame
+  std::optional<Vec3> axis;           // the spot falloff's axis in the beam's frame
   std::vector<ConvexPolygon> pieces;  // convex, on the triangle, inside positive
   Bounds3 bounds;
 };

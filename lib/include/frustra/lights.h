@@ -6,6 +6,7 @@
 #include "frustra/polygon.h"
 #include "frustra/scene.h"
 
+#include <optional>
 #include <vector>
 
 namespace frustra {
@@ -16,10 +17,10 @@ namespace frustra {
 // their side planes exactly, so no direction is lost or counted twice.
 std::vector<Beam> primary_beams(const Light& light, int light_index);
 
-// Integral of the light's angular falloff, about `axis`, over the directions
-// from `apex` through `poly` (steradians; the solid angle for a point light).
+// Integral of the spot falloff of `light` about `axis` over the directions
+// from `apex` through `poly`; without an axis, the solid angle (steradians).
 // The flux of a beam through the polygon is its intensity times this.
-double falloff_solid_angle(const Light& light, const Vec3& axis, const ConvexPolygon& poly,
-                           const Vec3& apex);
+double falloff_solid_angle(const Light& light, const std::optional<Vec3>& axis,
+                           const ConvexPolygon& poly, const Vec3& apex);
 
 }  // namespace frustra

@@ -65,6 +65,12 @@ bool cone_contains(const ConvexPolygon& poly, const Vec3& apex, const Vec3& x);
 // does, because the side's vertices come in opposite orders in the two. Exact.
 bool cone_contains_half_open(const ConvexPolygon& poly, const Vec3& apex, const Vec3& x);
 
+// Cuts a convex polygon into smaller convex pieces that tile it: a polygon
+// into the fan of triangles from its first vertex, a triangle into four through
+// its edges' midpoints (computed symmetrically, so a shared edge is cut at the
+// same point from both sides).
+std::vector<ConvexPolygon> subdivide(const ConvexPolygon& poly);
+
 // Solid angle subtended by the polygon at `apex` (steradians, >= 0), by the
 // formula of Van Oosterom and Strackee (1983) over a fan of triangles.
 double solid_angle(const ConvexPolygon& poly, const Vec3& apex);

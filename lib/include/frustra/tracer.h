@@ -17,11 +17,21 @@ namespace frustra {
 
 struct TraceOptions {
   // A beam whose flux falls below this fraction of its light's flux is culled
-  // (booked as culled in the ledger).
-  double min_flux = 1e-6;
+  // (booked as culled in the ledger). It is what ends the beam tree in glass,
+  // where every interface cuts a beam into fragments; the parts a fragment is
+  // cut into for accuracy are judged together, as the one beam they stand for.
+  double min_flux = 1e-7;
   // Beams of a greater generation (bounces) than this are not traced (booked
   // as truncated): mirror loops end here.
   int max_depth = 64;
+  // Refraction: a glass fragment is subdivided (up to max_fragment_subdivision
+  // times) while its refracted corner rays miss their fitted apex by more than
+  // this fraction of its angular size, or its Fresnel factor varies over it by
+  // more than this.
+  double tolerance = 1e-3;
+  int max_fragment_subdivision = 1;
+  // Treat thin-walled glass (no KHR_materials_volume) as solid.
+  bool solid_glass = false;
   // A beam with more candidate triangles than this is quartered (up to
   // max_subdivision times) before it is split: it keeps the per-beam work
   // bounded so that cost follows the visible fragments, not the scene size.
@@ -38,11 +48,11 @@ struct TraceStats {
   std::uint64_t candidates = 0;   // candidate triangles over all splits
   std::uint64_t fragments = 0;
   std::uint64_t escaped_pieces = 0;
-  std::uint64_t reflected = 0;           // child beams spawned by mirrors
+  std::uint64_t reflected = 0;           // reflected child beams (mirrors, glass)
+  std::uint64_t refracted = 0;           // refracted child beams
   std::uint64_t culled = 0;              // beams below the flux threshold
   std::uint64_t truncated = 0;           // beams beyond the depth cap
   int max_generation = 0;                // deepest beam traced
-  std::uint64_t specular_fragments = 0;  // glass fragments (not traced on yet)
   std::uint64_t predicate_calls = 0;
   std::uint64_t filter_failures = 0;
   double seconds = 0.0;

@@ -1,0 +1,57 @@
+#include "frustra/optics.h"
+
+#include <glm/mat3x3.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace frustra {
+
+double fresnel_dielectric(double cos_i, double n1, double n2) {
+  cos_i = std::clamp(cos_i, 0.0, 1.0);
+  const double eta = n1 / n2;
+  const double sin_t2 = eta * eta * (1.0 - cos_i * cos_i);
+  if (sin_t2 >= 1.0) return 1.0;
+  const double cos_t = std::sqrt(1.0 - sin_t2);
+  const double rs = (n1 * cos_i - n2 * cos_t) / (n1 * cos_i + n2 * cos_t);
+  const double rp = (n2 * cos_i - n1 * cos_t) / (n2 * cos_i + n1 * cos_t);
+  return 0.5 * (rs * rs + rp * rp);
+}
+
+double fresnel_thin_sheet(double cos_i, double ior) {
+  const double r = fresnel_dielectric(cos_i, 1.0, ior);
+  return 2.0 * r / (1.0 + r);
+}
+
+Vec3 reflect(const Vec3& d, const Vec3& n) { return d - n * (2.0 * glm::dot(d, n) / glm::dot(n, n)); }
+
+std::optional<Vec3> refract(const Vec3& d, const Vec3& n, double n1, double n2) {
+  const double eta = n1 / n2;
+  const double cos_i = -glm::dot(d, n);
+  const double sin_t2 = eta * eta * (1.0 - cos_i * cos_i);
+  if (sin_t2 >= 1.0) return std::nullopt;
+  const double cos_t = std::sqrt(1.0 - sin_t2);
+  return glm::normalize(d * eta + n * (eta * cos_i - cos_t));
+}
+
+Vec3 fit_virtual_apex(const std::vector<Vec3>& points, const std::vector<Vec3>& dirs, double& error) {
+  // Minimise sum |(I - t t^T)(p - q)|^2: (sum (I - t t^T)) p = sum (I - t t^T) q.
+  glm::dmat3 a(0.0);
+  Vec3 b(0.0);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Vec3& t = dirs[i];
+    const glm::dmat3 proj = glm::dmat3(1.0) - glm::outerProduct(t, t);
+    a += proj;
+    b += proj * points[i];
+  }
+  const Vec3 p = glm::inverse(a) * b;
+  error = 0.0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Vec3 u = glm::normalize(points[i] - p);
+    error = std::max(error, std::asin(std::min(1.0, glm::length(glm::cross(u, dirs[i])))) +
+                                (glm::dot(u, dirs[i]) < 0.0 ? kPi : 0.0));
+  }
+  return p;
+}
+
+}  // namespace frustra

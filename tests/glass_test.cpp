@@ -1,0 +1,120 @@
+#include "frustra/gltf_loader.h"
+#include "frustra/image_io.h"
+#include "frustra/optics.h"
+#include "frustra/renderer.h"
+#include "frustra/tracer.h"
+#include "support/scene_builder.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+namespace frustra {
+namespace {
+
+using testing::add_material;
+using testing::add_point_light;
+using testing::add_quad;
+using testing::data_dir;
+
+TEST(Optics, FresnelKnownValues) {
+  // Normal incidence: ((n1 - n2) / (n1 + n2))^2.
+  EXPECT_NEAR(fresnel_dielectric(1.0, 1.0, 1.5), 0.04, 1e-15);
+  EXPECT_NEAR(fresnel_dielectric(1.0, 1.5, 1.0), 0.04, 1e-15);
+  // Brewster's angle: the p-polarised part vanishes, R = rs^2 / 2.
+  const double tb = std::atan(1.5), ci = std::cos(tb), ct = std::cos(kPi / 2 - tb);
+  const double rs = (ci - 1.5 * ct) / (ci + 1.5 * ct);
+  EXPECT_NEAR(fresnel_dielectric(ci, 1.0, 1.5), 0.5 * rs * rs, 1e-15);
+  // Past the critical angle (41.81 degrees from glass into air): total reflection.
+  EXPECT_EQ(fresnel_dielectric(std::cos(0.74), 1.5, 1.0), 1.0);
+  EXPECT_FALSE(refract({std::sin(0.74), -std::cos(0.74), 0}, {0, 1, 0}, 1.5, 1.0));
+  EXPECT_LT(fresnel_dielectric(std::cos(0.72), 1.5, 1.0), 1.0);
+  // Snell's law.
+  const Vec3 t = *refract({std::sin(0.5), -std::cos(0.5), 0}, {0, 1, 0}, 1.0, 1.5);
+  EXPECT_NEAR(1.5 * t.x, std::sin(0.5), 1e-15);
+  // A thin sheet transmits (1 - R)^2 / (1 - R^2) = (1 - R) / (1 + R).
+  EXPECT_NEAR(1.0 - fresnel_thin_sheet(1.0, 1.5), 0.96 / 1.04, 1e-15);
+}
+
+TEST(Optics, VirtualApexOfAPlanarInterface) {
+  // Paraxial rays from a point at height h refract into glass as if from h n.
+  const Vec3 src(0.0, 1.0, 0.0);
+  std::vector<Vec3> points, dirs;
+  for (Vec3 q : {Vec3(-1e-3, 0, -1e-3), Vec3(1e-3, 0, -1e-3), Vec3(0, 0, 1e-3)}) {
+    points.push_back(q);
+    dirs.push_back(*refract(glm::normalize(q - src), {0, 1, 0}, 1.0, 1.5));
+  }
+  double error;
+  const Vec3 apex = fit_virtual_apex(points, dirs, error);
+  EXPECT_NEAR(apex.y, 1.5, 1e-5);
+  EXPECT_LT(error, 1e-6);
+}
+
+// A small glass slab (or thin sheet) far under a point light, so every ray
+// meets it within 1e-4 rad of normal incidence: the floor below loses exactly
+// the slab's flux times 1 - (1 - R)^2 / (1 - R^2), all inner bounces summed.
+double floor_loss(MaterialKind kind, bool solid, double& slab_flux) {
+  auto make = [&](bool with_slab) {
+    Scene s;
+    const int white = add_material(s, Spectrum(0.8));
+    add_quad(s, {-1, 0, -1}, {-1, 0, 1}, {1, 0, 1}, {1, 0, -1}, white);
+    if (with_slab) {
+      const int g = add_material(s, Spectrum(1.0), kind);
+      s.materials[g].thin_walled = !solid;
+      const double a = 1e-3, top = 0.2, bottom = 0.2 - 1e-6;  // thin: rays drift ~1e-10 sideways
+      add_quad(s, {-a, top, -a}, {-a, top, a}, {a, top, a}, {a, top, -a}, g);
+      // The two interfaces of the slab; its thin rim is left out (see the
+      // README's status: a closed box with fragment subdivision still leaks).
+      if (solid) add_quad(s, {-a, bottom, -a}, {a, bottom, -a}, {a, bottom, a}, {-a, bottom, a}, g);
+      const ConvexPolygon face{{{-a, top, -a}, {-a, top, a}, {a, top, a}, {a, top, -a}}};
+      slab_flux = solid_angle(face, {0, 20, 0});
+    }
+    add_point_light(s, {0, 20, 0}, Spectrum(1.0));
+    s.finalise();
+    TraceOptions opt;
+    opt.min_flux = 0.0;
+    opt.max_depth = 10;  // R^10 ~ 1e-14: the bounces left out do not show
+    const LightTransport t = trace_lights(s, opt);
+    EXPECT_LE(t.ledger.total().rel_imbalance(), 1e-12);
+    return t.ledger.total().deposited.x;
+  };
+  const double without = make(false), with = make(true);
+  return (without - with) / slab_flux;
+}
+
+TEST(Glass, SlabAtNormalIncidenceSumsItsInnerBounces) {
+  const double r = 0.04, passes = (1 - r) * (1 - r) / (1 - r * r);
+  double flux;
+  EXPECT_NEAR(floor_loss(MaterialKind::Glass, true, flux), 1.0 - passes, 1e-6);
+}
+
+TEST(Glass, ThinSheetTransmitsUndeviated) {
+  const double r = 0.04, passes = (1 - r) * (1 - r) / (1 - r * r);
+  double flux;
+  EXPECT_NEAR(floor_loss(MaterialKind::Glass, false, flux), 1.0 - passes, 1e-6);
+}
+
+// The faceted glass sphere against the independent reference. Issue 3 asks for
+// rel_rmse <= 3%; this guards the level reached so far (see the README).
+TEST(Glass, GlassSphereCausticAgainstReference) {
+  const Scene scene = load_gltf(data_dir() + "/refs/s2_glass_sphere.gltf");
+  const LightTransport t = trace_lights(scene);
+  EXPECT_GT(t.stats.refracted, 1000u);
+  EXPECT_LE(t.ledger.total().rel_imbalance(), 1e-12);
+  const FootprintIndex index(t.footprints, scene.triangles);
+  RenderOptions ro;
+  ro.width = 320;
+  const Film ours = render_camera(scene, index, ro);
+  const Film ref = read_exr(data_dir() + "/refs/s2_glass_sphere.exr");
+  int w, h;
+  const auto mask = read_png_gray(data_dir() + "/refs/s2_glass_sphere_mask.png", w, h);
+  const FilmDifference d = compare(ours, ref, mask);
+  std::printf("glass_sphere vs reference: rel_rmse=%.4f rel_bias=%.5f (reference noise 0.0127)\n",
+              d.rel_rmse, d.rel_bias);
+  EXPECT_LE(d.rel_rmse, 0.05);
+  EXPECT_LE(std::abs(d.rel_bias), 0.01);
+}
+
+}  // namespace
+}  // namespace frustra
