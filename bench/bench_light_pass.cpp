@@ -84,25 +84,25 @@ void report(benchmark::State& state, const Scene& scene, const LightTransport& t
       benchmark::Counter(double(t.stats.beams), benchmark::Counter::kIsIterationInvariantRate);
 }
 
-void BM_LightPassSphere(benchmark::State& state) {
-  const Scene scene = sphere_scene(int(state.range(0)));
+void light_pass(benchmark::State& state, const Scene& scene) {
   TraceOptions opt;
   opt.threads = 1;
   LightTransport t;
   for (auto _ : state) benchmark::DoNotOptimize(t = trace_lights(scene, opt));
   report(state, scene, t);
 }
+
+void BM_LightPassSphere(benchmark::State& state) { light_pass(state, sphere_scene(int(state.range(0)))); }
 BENCHMARK(BM_LightPassSphere)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
 
-void BM_LightPassRoom(benchmark::State& state) {
-  const Scene scene = room_scene(int(state.range(0)));
-  TraceOptions opt;
-  opt.threads = 1;
-  LightTransport t;
-  for (auto _ : state) benchmark::DoNotOptimize(t = trace_lights(scene, opt));
-  report(state, scene, t);
-}
+void BM_LightPassRoom(benchmark::State& state) { light_pass(state, room_scene(int(state.range(0)))); }
 BENCHMARK(BM_LightPassRoom)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
+
+// The light pass through the faceted glass sphere of data/refs (1,282 triangles).
+void BM_LightPassGlassSphere(benchmark::State& state) {
+  light_pass(state, load_gltf(std::string(FRUSTRA_DATA_DIR) + "/refs/s2_glass_sphere.gltf"));
+}
+BENCHMARK(BM_LightPassGlassSphere)->Unit(benchmark::kMillisecond);
 
 // The whole default render as the demo runs it (640 wide, 16 spp, all threads).
 void BM_RenderDefaultScene(benchmark::State& state) {

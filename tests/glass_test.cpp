@@ -3,6 +3,7 @@
 #include "frustra/optics.h"
 #include "frustra/renderer.h"
 #include "frustra/tracer.h"
+#include "support/reference.h"
 #include "support/scene_builder.h"
 
 #include <gtest/gtest.h>
@@ -16,7 +17,7 @@ namespace {
 using testing::add_material;
 using testing::add_point_light;
 using testing::add_quad;
-using testing::data_dir;
+using testing::render_against_reference;
 
 TEST(Optics, FresnelKnownValues) {
   // Normal incidence: ((n1 - n2) / (n1 + n2))^2.
@@ -98,20 +99,12 @@ TEST(Glass, ThinSheetTransmitsUndeviated) {
 // The faceted glass sphere against the independent reference. Issue 3 asks for
 // rel_rmse <= 3%; this guards the level reached so far (see the README).
 TEST(Glass, GlassSphereCausticAgainstReference) {
-  const Scene scene = load_gltf(data_dir() + "/refs/s2_glass_sphere.gltf");
-  const LightTransport t = trace_lights(scene);
-  EXPECT_GT(t.stats.refracted, 1000u);
-  EXPECT_LE(t.ledger.total().rel_imbalance(), 1e-12);
-  const FootprintIndex index(t.footprints, scene.triangles);
-  RenderOptions ro;
-  ro.width = 320;
-  const Film ours = render_camera(scene, index, ro);
-  const Film ref = read_exr(data_dir() + "/refs/s2_glass_sphere.exr");
-  int w, h;
-  const auto mask = read_png_gray(data_dir() + "/refs/s2_glass_sphere_mask.png", w, h);
-  const FilmDifference d = compare(ours, ref, mask);
+  const auto run = render_against_reference("s2_glass_sphere");
+  const FilmDifference& d = run.difference;
   std::printf("glass_sphere vs reference: rel_rmse=%.4f rel_bias=%.5f (reference noise 0.0127)\n",
               d.rel_rmse, d.rel_bias);
+  EXPECT_GT(run.transport.stats.refracted, 1000u);
+  EXPECT_LE(run.transport.ledger.total().rel_imbalance(), 1e-12);
   EXPECT_LE(d.rel_rmse, 0.05);
   EXPECT_LE(std::abs(d.rel_bias), 0.01);
 }

@@ -2,6 +2,7 @@
 #include "frustra/image_io.h"
 #include "frustra/renderer.h"
 #include "frustra/tracer.h"
+#include "support/reference.h"
 #include "support/scene_builder.h"
 
 #include <gtest/gtest.h>
@@ -16,32 +17,20 @@ using testing::add_material;
 using testing::add_point_light;
 using testing::add_quad;
 using testing::data_dir;
-
-// Rectangle [x0, x1] x [z0, z1] at depth h below a point over the origin.
-double rect_solid_angle(double x0, double x1, double z0, double z1, double h) {
-  auto f = [h](double x, double z) { return std::atan(x * z / (h * std::sqrt(h * h + x * x + z * z))); };
-  return f(x1, z1) - f(x0, z1) - f(x1, z0) + f(x0, z0);
-}
+using testing::rect_solid_angle;
+using testing::render_against_reference;
 
 // Issue 3, test 1 (mirror half): floor, box and a tilted mirror against the
 // independent reference, over its mask.
 TEST(Mirror, MirrorShadowMatchesReference) {
-  const Scene scene = load_gltf(data_dir() + "/refs/s3_mirror_shadow.gltf");
-  const LightTransport t = trace_lights(scene);
-  EXPECT_GT(t.stats.reflected, 0u);
-  const FootprintIndex index(t.footprints, scene.triangles);
-  RenderOptions ro;
-  ro.width = 320;
-  const Film ours = render_camera(scene, index, ro);
-  const Film ref = read_exr(data_dir() + "/refs/s3_mirror_shadow.exr");
-  int w, h;
-  const auto mask = read_png_gray(data_dir() + "/refs/s3_mirror_shadow_mask.png", w, h);
-  const FilmDifference d = compare(ours, ref, mask);
+  const auto run = render_against_reference("s3_mirror_shadow");
+  const FilmDifference& d = run.difference;
   std::printf("mirror_shadow vs reference: rel_rmse=%.4f rel_bias=%.5f (reference noise 0.0063)\n",
               d.rel_rmse, d.rel_bias);
+  EXPECT_GT(run.transport.stats.reflected, 0u);
   EXPECT_LE(d.rel_rmse, 0.03);
   EXPECT_LE(std::abs(d.rel_bias), 0.01);
-  EXPECT_LE(t.ledger.total().rel_imbalance(), 1e-12);
+  EXPECT_LE(run.transport.ledger.total().rel_imbalance(), 1e-12);
 }
 
 // Two facing mirrors x = -1 and x = +1 (their lower edges touching the floor's),

@@ -3,6 +3,7 @@
 #include "frustra/image_io.h"
 #include "frustra/renderer.h"
 #include "frustra/tracer.h"
+#include "support/reference.h"
 #include "support/scene_builder.h"
 
 #include <gtest/gtest.h>
@@ -32,19 +33,14 @@ Film render(const Scene& scene, int width, int spp) {
 // Test 1 of issue 2: the diffuse floor under a point light against the exact
 // (analytic) image, by the rule of shared/README.md over the mask.
 TEST(Render, PlanePointMatchesAnalyticReference) {
-  const Scene scene = load_gltf(data_dir() + "/refs/s1_plane_point.gltf");
-  const Film ours = render(scene, 320, 16);
-  const Film ref = read_exr(data_dir() + "/refs/s1_plane_point_analytic.exr");
-  int w, h;
-  const std::vector<unsigned char> mask = read_png_gray(data_dir() + "/refs/s1_plane_point_mask.png", w, h);
-  ASSERT_EQ(ours.width, w);
-  ASSERT_EQ(ours.height, h);
-  const FilmDifference d = compare(ours, ref, mask);
+  const auto run = testing::render_against_reference(
+      "s1_plane_point", data_dir() + "/refs/s1_plane_point_analytic.exr");
+  const FilmDifference& d = run.difference;
+  std::printf("plane_point vs analytic: rel_rmse=%.3g rel_bias=%.3g over %zu pixels\n", d.rel_rmse,
+              d.rel_bias, d.pixels);
   EXPECT_GT(d.pixels, 50000u);
   EXPECT_LE(d.rel_rmse, 0.005);
   EXPECT_LE(std::abs(d.rel_bias), 0.001);
-  std::printf("plane_point vs analytic: rel_rmse=%.3g rel_bias=%.3g over %zu pixels\n", d.rel_rmse,
-              d.rel_bias, d.pixels);
 }
 
 // The floor [-2, 2]^2 as 2 triangles, or as 500 with shared edges and

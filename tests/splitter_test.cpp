@@ -1,6 +1,7 @@
 #include "frustra/bvh.h"
 #include "frustra/splitter.h"
 #include "frustra/tracer.h"
+#include "support/reference.h"
 #include "support/scene_builder.h"
 
 #include <gtest/gtest.h>
@@ -15,6 +16,7 @@ namespace {
 using testing::add_material;
 using testing::add_point_light;
 using testing::add_quad;
+using testing::rect_solid_angle;
 
 // Smallest angle of the triangle abc.
 double min_angle(const std::vector<Vec3>& c) {
@@ -150,12 +152,6 @@ TEST(Splitter, FragmentsAreWhatTheApexSees) {
     }
   }
   EXPECT_GT(checked, 30000);
-}
-
-// Rectangle [x0, x1] x [z0, z1] at depth h below the apex (apex over the origin).
-double rect_solid_angle(double x0, double x1, double z0, double z1, double h) {
-  auto f = [h](double x, double z) { return std::atan(x * z / (h * std::sqrt(h * h + x * x + z * z))); };
-  return f(x1, z1) - f(x0, z1) - f(x1, z0) + f(x0, z0);
 }
 
 // A square occluder above a floor lit by a point light: the shadow is the

@@ -1,0 +1,47 @@
+// Shared helpers of the image and flux tests: closed-form solid angles and
+// rendering a shipped reference scene against its reference image.
+#pragma once
+
+#include "frustra/gltf_loader.h"
+#include "frustra/image_io.h"
+#include "frustra/renderer.h"
+#include "frustra/tracer.h"
+#include "support/scene_builder.h"
+
+#include <cmath>
+#include <string>
+
+namespace frustra::testing {
+
+// Solid angle of the rectangle [x0, x1] x [z0, z1] at depth h below a point
+// over the origin: signed sums of atan(x z / (h sqrt(h^2 + x^2 + z^2))).
+inline double rect_solid_angle(double x0, double x1, double z0, double z1, double h) {
+  auto f = [h](double x, double z) { return std::atan(x * z / (h * std::sqrt(h * h + x * x + z * z))); };
+  return f(x1, z1) - f(x0, z1) - f(x1, z0) + f(x0, z0);
+}
+
+struct ReferenceRun {
+  LightTransport transport;
+  FilmDifference difference;
+};
+
+// Renders data/refs/<name>.gltf at 320 pixels wide with the default options and
+// compares it with <name>.exr (or `reference`) over <name>_mask.png, by the
+// rule of shared/README.md.
+inline ReferenceRun render_against_reference(const std::string& name, const std::string& reference = {}) {
+  const std::string base = data_dir() + "/refs/" + name;
+  const Scene scene = load_gltf(base + ".gltf");
+  ReferenceRun run;
+  run.transport = trace_lights(scene);
+  const FootprintIndex index(run.transport.footprints, scene.triangles);
+  RenderOptions ro;
+  ro.width = 320;
+  const Film ours = render_camera(scene, index, ro);
+  const Film ref = read_exr(reference.empty() ? base + ".exr" : reference);
+  int w, h;
+  const auto mask = read_png_gray(base + "_mask.png", w, h);
+  run.difference = compare(ours, ref, mask);
+  return run;
+}
+
+}  // namespace frustra::testing
