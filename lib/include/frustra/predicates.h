@@ -25,9 +25,10 @@ Sign orient2d(double ax, double ay, double bx, double by, double cx, double cy);
 // Whether a, b, c are collinear (exactly).
 bool collinear(const Vec3& a, const Vec3& b, const Vec3& c);
 
-// Per-thread counts: predicate calls, how many the float filter could not
-// certify (so exact arithmetic decided), and how many of those were exactly
-// zero. Exposed so a render can say where its degeneracies are.
+// Per-thread counts: predicate calls, how many the static float filter could
+// not certify (they went on to CGAL's predicate, whose interval filter and
+// exact arithmetic decide them), and how many of those were exactly zero.
+// Exposed so a render can say where its degeneracies are.
 struct PredicateStats {
   std::uint64_t calls = 0;
   std::uint64_t filter_failures = 0;
