@@ -120,8 +120,11 @@ int main(int argc, char** argv) {
                  (unsigned long long)st.refracted, st.max_generation, (unsigned long long)st.fragments,
                  transport.footprints.size(), load_s, st.seconds, cam_s, film.width, film.height,
                  nx * ny);
-    std::fprintf(stderr, "predicates: %llu calls, %llu past the static float filter (to CGAL's exact predicates)\n",
-                 (unsigned long long)st.predicate_calls, (unsigned long long)st.filter_failures);
+    std::fprintf(stderr,
+                 "predicates: %llu calls, %llu past the static float filter (to CGAL's exact "
+                 "predicates); largest partition correction %.1e\n",
+                 (unsigned long long)st.predicate_calls, (unsigned long long)st.filter_failures,
+                 st.max_partition_error);
     transport.ledger.print(std::cerr);
     (void)cam;
     return 0;

@@ -65,8 +65,8 @@ double floor_loss(MaterialKind kind, bool solid, double& slab_flux) {
       s.materials[g].thin_walled = !solid;
       const double a = 1e-3, top = 0.2, bottom = 0.2 - 1e-6;  // thin: rays drift ~1e-10 sideways
       add_quad(s, {-a, top, -a}, {-a, top, a}, {a, top, a}, {a, top, -a}, g);
-      // The two interfaces of the slab; its thin rim is left out (see the
-      // README's status: a closed box with fragment subdivision still leaks).
+      // The two interfaces of the slab. (Its 1e-6 rim adds nothing but slivers:
+      // with it the test holds too, but traces 850k beams.)
       if (solid) add_quad(s, {-a, bottom, -a}, {a, bottom, -a}, {a, bottom, a}, {-a, bottom, a}, g);
       const ConvexPolygon face{{{-a, top, -a}, {-a, top, a}, {a, top, a}, {a, top, -a}}};
       slab_flux = solid_angle(face, {0, 20, 0});

@@ -39,6 +39,7 @@ struct BeamResult {
     stats.truncated += o.stats.truncated;
     stats.max_generation = std::max(stats.max_generation, o.stats.max_generation);
     stats.refracted += o.stats.refracted;
+    stats.max_partition_error = std::max(stats.max_partition_error, o.stats.max_partition_error);
     stats.predicate_calls += o.stats.predicate_calls;
     stats.filter_failures += o.stats.filter_failures;
   }
@@ -177,6 +178,9 @@ class LightPass {
     PointPlane near{tri.v[0], tri.v[1], tri.v[2]};
     const bool toward_front = (kind == BeamKind::Reflected) == parent_on_front;
     child.near = toward_front ? near : near.flipped();
+    // The apex must lie behind the surface the beam leaves; a fitted apex that
+    // does not (a fit gone wrong) would turn the cone inside out.
+    if (child.near->side(apex) != Sign::Negative) return false;
     child.light = parent.light;
     child.axis = axis;
     child.intensity = intensity;
@@ -220,9 +224,9 @@ class LightPass {
   // least-squares fit, and the piece is subdivided while the fit's angular error
   // or the spread of the Fresnel factor over it exceeds the tolerance.
   double refract_piece(const Beam& beam, const ConvexPolygon& piece, const Triangle& tri, bool front,
-                       const Material& mat, int depth, double fragment_flux, BeamResult& out,
-                       std::vector<Beam>& children) {
-    const Spectrum flux = flux_through(beam, piece);
+                       const Material& mat, int depth, double fragment_flux, double scale,
+                       BeamResult& out, std::vector<Beam>& children) {
+    const Spectrum flux = flux_through(beam, piece) * scale;
     if (depth == 0) fragment_flux = sum(flux);
     const double whole = fragment_flux > 0.0 ? sum(flux) / fragment_flux : 1.0;
     const Vec3 n = glm::normalize(tri.normal());
@@ -255,7 +259,7 @@ class LightPass {
     auto split_on = [&]() {
       double ended = 0.0;
       for (const ConvexPolygon& sub : subdivide(piece))
-        ended += refract_piece(beam, sub, tri, front, mat, depth + 1, fragment_flux, out, children);
+        ended += refract_piece(beam, sub, tri, front, mat, depth + 1, fragment_flux, scale, out, children);
       return ended;
     };
     if (any_tir && !all_tir && may_subdivide) return split_on();
@@ -302,16 +306,34 @@ class LightPass {
     out.stats.candidates = split.candidates;
     out.stats.fragments = split.fragments.size();
     out.stats.escaped_pieces = split.escaped.size();
-    double finished = 0.0;  // flux that ends in this beam, for the progress report
+    // The parts partition the beam, so their fluxes add up to the beam's to
+    // rounding; on slivers (width w at distance |x|) rounding is 1e-16 |x| / w,
+    // and down a chain of slivers it would compound. Each beam's parts are
+    // therefore scaled to carry exactly what the beam carries (the largest
+    // scaling is reported; the partition tests bound it on ordinary beams).
+    std::vector<Spectrum> escaped_flux, fragment_flux;
+    double parts = 0.0;
     for (const ConvexPolygon& piece : split.escaped) {
-      const Spectrum f = flux_through(beam, piece);
-      out.ledger.escaped += f;
-      finished += sum(f);
+      escaped_flux.push_back(flux_through(beam, piece));
+      parts += sum(escaped_flux.back());
+    }
+    for (const Fragment& frag : split.fragments) {
+      fragment_flux.push_back(flux_through(beam, frag.polygon));
+      parts += sum(fragment_flux.back());
+    }
+    const double carried = sum(flux_through(beam, beam.base()));
+    const double scale = parts > 0.0 ? carried / parts : 1.0;
+    out.stats.max_partition_error = std::max(out.stats.max_partition_error, std::abs(scale - 1.0));
+    double finished = 0.0;  // flux that ends in this beam, for the progress report
+    for (const Spectrum& f : escaped_flux) {
+      out.ledger.escaped += f * scale;
+      finished += sum(f) * scale;
     }
     // Fragments of one triangle in one beam form one footprint.
     std::size_t current = out.footprints.size();  // index: push_back moves the vector
-    for (Fragment& frag : split.fragments) {
-      const Spectrum flux = flux_through(beam, frag.polygon);
+    for (std::size_t fi = 0; fi < split.fragments.size(); ++fi) {
+      Fragment& frag = split.fragments[fi];
+      const Spectrum flux = fragment_flux[fi] * scale;
       const Triangle& tri = scene_.triangles[frag.triangle];
       const Material& mat = scene_.materials[tri.material];
       if (!frag.front && !mat.double_sided && mat.kind != MaterialKind::Glass) {
@@ -326,7 +348,7 @@ class LightPass {
         continue;
       }
       if (mat.kind == MaterialKind::Glass) {
-        finished += refract_piece(beam, frag.polygon, tri, frag.front, mat, 0, 0.0, out, reflected);
+        finished += refract_piece(beam, frag.polygon, tri, frag.front, mat, 0, 0.0, scale, out, reflected);
         continue;
       }
       finished += sum(flux);

@@ -53,6 +53,7 @@ struct TraceStats {
   std::uint64_t culled = 0;              // beams below the flux threshold
   std::uint64_t truncated = 0;           // beams beyond the depth cap
   int max_generation = 0;                // deepest beam traced
+  double max_partition_error = 0.0;      // largest |parts / beam - 1| corrected in a split
   std::uint64_t predicate_calls = 0;
   std::uint64_t filter_failures = 0;
   double seconds = 0.0;
