@@ -101,8 +101,7 @@ TEST(Glass, ThinSheetTransmitsUndeviated) {
 TEST(Glass, GlassSphereCausticAgainstReference) {
   const auto run = render_against_reference("s2_glass_sphere");
   const FilmDifference& d = run.difference;
-  std::printf("glass_sphere vs reference: rel_rmse=%.4f rel_bias=%.5f (reference noise 0.0127)\n",
-              d.rel_rmse, d.rel_bias);
+  testing::print_difference("glass_sphere", d, 0.0127);
   EXPECT_GT(run.transport.stats.refracted, 1000u);
   EXPECT_LE(run.transport.ledger.total().rel_imbalance(), 1e-12);
   EXPECT_LE(d.rel_rmse, 0.05);

@@ -25,8 +25,7 @@ using testing::render_against_reference;
 TEST(Mirror, MirrorShadowMatchesReference) {
   const auto run = render_against_reference("s3_mirror_shadow");
   const FilmDifference& d = run.difference;
-  std::printf("mirror_shadow vs reference: rel_rmse=%.4f rel_bias=%.5f (reference noise 0.0063)\n",
-              d.rel_rmse, d.rel_bias);
+  testing::print_difference("mirror_shadow", d, 0.0063);
   EXPECT_GT(run.transport.stats.reflected, 0u);
   EXPECT_LE(d.rel_rmse, 0.03);
   EXPECT_LE(std::abs(d.rel_bias), 0.01);

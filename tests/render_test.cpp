@@ -36,8 +36,7 @@ TEST(Render, PlanePointMatchesAnalyticReference) {
   const auto run = testing::render_against_reference(
       "s1_plane_point", data_dir() + "/refs/s1_plane_point_analytic.exr");
   const FilmDifference& d = run.difference;
-  std::printf("plane_point vs analytic: rel_rmse=%.3g rel_bias=%.3g over %zu pixels\n", d.rel_rmse,
-              d.rel_bias, d.pixels);
+  testing::print_difference("plane_point (analytic)", d, 0.0);
   EXPECT_GT(d.pixels, 50000u);
   EXPECT_LE(d.rel_rmse, 0.005);
   EXPECT_LE(std::abs(d.rel_bias), 0.001);

@@ -9,6 +9,7 @@
 #include "support/scene_builder.h"
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 namespace frustra::testing {
@@ -42,6 +43,12 @@ inline ReferenceRun render_against_reference(const std::string& name, const std:
   const auto mask = read_png_gray(base + "_mask.png", w, h);
   run.difference = compare(ours, ref, mask);
   return run;
+}
+
+// Prints the comparison, with the reference's own noise for scale.
+inline void print_difference(const char* what, const FilmDifference& d, double reference_noise) {
+  std::printf("%s vs reference: rel_rmse=%.4f rel_bias=%.5f over %zu pixels (reference noise %.4f)\n",
+              what, d.rel_rmse, d.rel_bias, d.pixels, reference_noise);
 }
 
 }  // namespace frustra::testing
