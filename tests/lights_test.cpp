@@ -26,7 +26,7 @@ TEST(Lights, PointLightBeamsTileTheSphere) {
   double omega = 0.0;
   for (const Beam& b : primary_beams(l, 0)) {
     ASSERT_EQ(orient3d(b.apex, b.corners[0], b.corners[1], b.corners[2]), Sign::Positive);
-    omega += solid_angle(b.base(), b.apex);
+    omega += solid_angle(b.base(), b.apex.p);
   }
   EXPECT_NEAR(omega, 4.0 * kPi, 1e-13);
   EXPECT_NEAR(l.flux().x, 4.0 * kPi, 1e-13);
@@ -38,7 +38,7 @@ TEST(Lights, SpotBeamsCarryTheAnalyticFlux) {
   for (auto [inner, outer] : {std::pair{0.0, 0.4}, {0.3, 0.5}, {0.2, 1.2}, {0.0, kPi / 2}, {0.7, 0.7001}}) {
     const Light l = spot(inner, outer, {0.2, -1.0, 0.4});
     double integral = 0.0;
-    for (const Beam& b : primary_beams(l, 0)) integral += falloff_solid_angle(l, b.axis, b.base(), b.apex);
+    for (const Beam& b : primary_beams(l, 0)) integral += falloff_measure(l, b.axis, b.base(), b.apex);
     EXPECT_NEAR(integral * 2.0, l.flux().x, 1e-12 * l.flux().x) << inner << " " << outer;
   }
 }
@@ -59,7 +59,7 @@ TEST(Lights, SpotFalloffIntegralMatchesQuadrature) {
       const double r = glm::length(d);
       brute += l.falloff(d / r) * (l.position.y / r) / (r * r) * dx * dz;
     }
-  EXPECT_NEAR(falloff_solid_angle(l, l.direction, quad, l.position), brute, 2e-6 * brute);
+  EXPECT_NEAR(falloff_measure(l, l.direction, quad, l.position), brute, 2e-6 * brute);
 }
 
 TEST(Lights, SpotFalloffFollowsGltf) {

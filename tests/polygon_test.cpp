@@ -37,13 +37,13 @@ TEST(Polygon, SplitPartitions) {
     // Input vertices go to their exact side; constructed ones are rounded, so
     // they lie on the plane only to within rounding.
     auto is_input = [&](const Vec3& p) { return std::find(sq.v.begin(), sq.v.end(), p) != sq.v.end(); };
-    const Vec3 n = glm::normalize(glm::cross(plane.b - plane.a, plane.c - plane.a));
+    const Vec3 n = glm::normalize(glm::cross(plane.b - plane.a.p, plane.c - plane.a.p));
     for (const ConvexPolygon* half : {&pos, &neg})
       for (const Vec3& p : half->v) {
         if (is_input(p)) {
           ASSERT_NE(plane.side(p), half == &pos ? Sign::Negative : Sign::Positive);
         } else {
-          ASSERT_LE(std::abs(glm::dot(n, p - plane.a)), 1e-14);
+          ASSERT_LE(std::abs(glm::dot(n, p - plane.a.p)), 1e-14);
         }
       }
   }
@@ -54,7 +54,7 @@ TEST(Polygon, SplitPartitions) {
 TEST(Polygon, CrossingsAreCanonical) {
   const Vec3 a(0.1, 0.0, 0.3), b(0.7, 0.0, -0.9);
   const ConvexPolygon left{{a, b, {-1.0, 0.0, -0.5}}}, right{{b, a, {1.5, 0.0, 0.2}}};
-  const PointPlane plane{{0.2, 1.0, 0.1}, {0.0, -1.0, -0.5}, {0.9, -1.0, 0.1}};
+  const PointPlane plane{Vec3(0.2, 1.0, 0.1), {0.0, -1.0, -0.5}, {0.9, -1.0, 0.1}};
   const ConvexPolygon l = clip(left, plane), r = clip(right, plane);
   int shared = 0;
   for (const Vec3& p : l.v)
@@ -64,7 +64,7 @@ TEST(Polygon, CrossingsAreCanonical) {
 
 TEST(Polygon, VerticesOnThePlaneGoToBothSides) {
   const ConvexPolygon tri{{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}};
-  const PointPlane plane{{0, 0, 0}, {0, 0, 1}, {1, 1, 0}};  // contains vertex 0 only
+  const PointPlane plane{Vec3(0, 0, 0), {0, 0, 1}, {1, 1, 0}};  // contains vertex 0 only
   ConvexPolygon pos, neg;
   split(tri, plane, &pos, &neg);
   EXPECT_EQ(pos.v.size(), 3u);

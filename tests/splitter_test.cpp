@@ -32,20 +32,29 @@ double min_angle(const std::vector<Vec3>& c) {
 // Needles are left out on purpose: with rounded vertices, the solid angle of a
 // region of width w is known only to about 1e-16 |x| / w relative, so a needle
 // of aspect ratio 1e5 cannot balance to 1e-12 whatever the topology does.
-Beam random_beam(std::mt19937_64& rng, bool on_grid) {
+// With `prism`, the apex is at infinity (a directional light's beam).
+Beam random_beam(std::mt19937_64& rng, bool on_grid, bool prism = false) {
   std::uniform_real_distribution<double> d(-1, 1);
   auto coord = [&] { return on_grid ? std::round(d(rng) * 4) / 4 : d(rng); };
   Beam b;
-  b.apex = {coord(), 2.0 + coord(), coord()};
+  const Vec3 origin{coord(), 2.0 + coord(), coord()};
+  b.apex = prism ? Apex::infinite(glm::normalize(Vec3(coord() * 0.5, -1.0, coord() * 0.5))) : Apex(origin);
   // A cone pointing roughly down (-y), narrow enough that its base is a section.
   for (;;) {
     b.corners.clear();
-    for (int i = 0; i < 3; ++i) b.corners.push_back(b.apex + Vec3(coord(), -1.0, coord()));
+    for (int i = 0; i < 3; ++i) b.corners.push_back(origin + Vec3(coord(), -1.0, coord()));
     const Sign s = orient3d(b.apex, b.corners[0], b.corners[1], b.corners[2]);
     if (s == Sign::Zero || min_angle(b.corners) < 15.0 * kPi / 180.0) continue;
     if (s == Sign::Negative) std::swap(b.corners[1], b.corners[2]);
     return b;
   }
+}
+
+// A ray of the beam through `target`: from the apex, or for an apex at
+// infinity from far enough upstream to be in front of every test triangle.
+Ray beam_ray(const Beam& beam, const Vec3& target) {
+  if (beam.apex.at_infinity) return {target - beam.apex.p * 100.0, beam.apex.p};
+  return {beam.apex.p, target - beam.apex.p};
 }
 
 // Random triangles below the apex: loose ones, fans around a shared vertex and
@@ -84,23 +93,24 @@ std::vector<int> all_indices(std::size_t n) {
   return v;
 }
 
-double total_solid_angle(const SplitResult& r, const Vec3& apex) {
+double total_measure(const SplitResult& r, const Apex& apex) {
   double s = 0.0;
-  for (const Fragment& f : r.fragments) s += solid_angle(f.polygon, apex);
-  for (const ConvexPolygon& e : r.escaped) s += solid_angle(e, apex);
+  for (const Fragment& f : r.fragments) s += beam_measure(f.polygon, apex);
+  for (const ConvexPolygon& e : r.escaped) s += beam_measure(e, apex);
   return s;
 }
 
-// Invariant 1: fragments and escaped part partition the beam's solid angle.
+// Invariant 1: fragments and escaped part partition the beam's solid angle (a
+// prism's cross-section).
 TEST(Splitter, PartitionOfSolidAngle) {
   std::mt19937_64 rng(2024);
-  for (int trial = 0; trial < 600; ++trial) {
-    const bool grid = trial % 2 == 1;
-    const Beam beam = random_beam(rng, grid);
+  for (int trial = 0; trial < 800; ++trial) {
+    const bool grid = trial % 2 == 1, prism = trial % 4 >= 2;
+    const Beam beam = random_beam(rng, grid, prism);
     const std::vector<Triangle> tris = random_triangles(rng, grid);
     const SplitResult r = split_beam(tris, all_indices(tris.size()), beam);
-    const double want = solid_angle(beam.base(), beam.apex);
-    ASSERT_NEAR(total_solid_angle(r, beam.apex), want, 1e-12 * want) << "trial " << trial;
+    const double want = beam_measure(beam.base(), beam.apex);
+    ASSERT_NEAR(total_measure(r, beam.apex), want, 1e-12 * want) << "trial " << trial;
   }
 }
 
@@ -111,9 +121,9 @@ TEST(Splitter, FragmentsAreWhatTheApexSees) {
   std::mt19937_64 rng(99);
   std::uniform_real_distribution<double> u(0, 1);
   int checked = 0;
-  for (int trial = 0; trial < 200; ++trial) {
-    const bool grid = trial % 2 == 1;
-    const Beam beam = random_beam(rng, grid);
+  for (int trial = 0; trial < 300; ++trial) {
+    const bool grid = trial % 2 == 1, prism = trial % 3 == 2;
+    const Beam beam = random_beam(rng, grid, prism);
     const std::vector<Triangle> tris = random_triangles(rng, grid);
     Bvh bvh;
     bvh.build(tris);
@@ -133,8 +143,8 @@ TEST(Splitter, FragmentsAreWhatTheApexSees) {
         orient_positive(e, beam.apex);
         if (cone_contains(e, beam.apex, target)) ++containing, triangle = -1;
       }
-      const Vec3 dir = target - beam.apex;
-      const RayHit hit = bvh.intersect(tris, {beam.apex, dir}, 0.0, 1e300);
+      const Ray ray = beam_ray(beam, target);
+      const RayHit hit = bvh.intersect(tris, ray, 0.0, 1e300);
       // Samples on a boundary (measure zero, but the grid makes some likely) are skipped.
       if (containing != 1) continue;
       ++checked;
@@ -146,12 +156,12 @@ TEST(Splitter, FragmentsAreWhatTheApexSees) {
       // the two distances agree to rounding and either may be reported).
       ASSERT_TRUE(hit) << "trial " << trial << " sample " << k;
       const Triangle& t = tris[triangle];
-      const double t_frag = glm::dot(t.normal(), t.v[0] - beam.apex) / glm::dot(t.normal(), dir);
+      const double t_frag = glm::dot(t.normal(), t.v[0] - ray.origin) / glm::dot(t.normal(), ray.dir);
       ASSERT_LE(t_frag, hit.t * (1 + 1e-9)) << "trial " << trial << " sample " << k << ": fragment of "
                                            << triangle << ", nearest " << hit.triangle;
     }
   }
-  EXPECT_GT(checked, 30000);
+  EXPECT_GT(checked, 45000);
 }
 
 // A square occluder above a floor lit by a point light: the shadow is the
@@ -173,7 +183,7 @@ TEST(Splitter, ExactShadowOfASquare) {
   int corners_found = 0;
   for (const Footprint& f : t.footprints) {
     for (const ConvexPolygon& p : f.pieces) {
-      const double flux = 5.0 * solid_angle(p, f.apex);
+      const double flux = 5.0 * solid_angle(p, f.apex.p);
       if (f.triangle < 2) {
         floor_flux += flux;
         for (const Vec3& v : p.v)
@@ -183,7 +193,7 @@ TEST(Splitter, ExactShadowOfASquare) {
       } else {
         occluder_flux += flux;
         for (const Vec3& v : p.v) {
-          const Vec3 proj = f.apex + (v - f.apex) * (h / (h - ho));
+          const Vec3 proj = f.apex.p + (v - f.apex.p) * (h / (h - ho));
           EXPECT_NEAR(proj.y, 0.0, 1e-12);
           EXPECT_LE(std::abs(proj.x), shadow * (1 + 1e-9));
           EXPECT_LE(std::abs(proj.z), shadow * (1 + 1e-9));

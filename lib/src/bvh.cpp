@@ -145,18 +145,20 @@ RayHit Bvh::intersect(std::span<const Triangle> triangles, const Ray& ray, doubl
   return best;
 }
 
-void Bvh::query_cone(std::span<const Triangle> triangles, const Vec3& apex, const ConvexPolygon& section,
+void Bvh::query_cone(std::span<const Triangle> triangles, const Apex& apex, const ConvexPolygon& section,
                      const PointPlane* near, std::vector<int>& out) const {
   out.clear();
   if (nodes_.empty() || section.v.size() < 3) return;
   // Along each axis, the cone stays on one side of the apex when every edge ray
   // does: then boxes wholly beyond the apex on the other side cannot meet it.
+  // (A prism, from an apex at infinity, has no such side.)
   bool never_below[3], never_above[3];
+  const Vec3& o = apex.p;
   for (int k = 0; k < 3; ++k) {
-    never_below[k] = never_above[k] = true;
+    never_below[k] = never_above[k] = !apex.at_infinity;
     for (const Vec3& c : section.v) {
-      never_below[k] = never_below[k] && c[k] >= apex[k];
-      never_above[k] = never_above[k] && c[k] <= apex[k];
+      never_below[k] = never_below[k] && c[k] >= o[k];
+      never_above[k] = never_above[k] && c[k] <= o[k];
     }
   }
   const std::size_t n = section.v.size();
@@ -167,8 +169,8 @@ void Bvh::query_cone(std::span<const Triangle> triangles, const Vec3& apex, cons
         near->side(t.v[2]) != Sign::Positive)
       return true;
     for (int k = 0; k < 3; ++k) {
-      if (never_below[k] && t.v[0][k] < apex[k] && t.v[1][k] < apex[k] && t.v[2][k] < apex[k]) return true;
-      if (never_above[k] && t.v[0][k] > apex[k] && t.v[1][k] > apex[k] && t.v[2][k] > apex[k]) return true;
+      if (never_below[k] && t.v[0][k] < o[k] && t.v[1][k] < o[k] && t.v[2][k] < o[k]) return true;
+      if (never_above[k] && t.v[0][k] > o[k] && t.v[1][k] > o[k] && t.v[2][k] > o[k]) return true;
     }
     for (std::size_t i = 0; i < n; ++i) {
       const Vec3 &a = section.v[i], &b = section.v[(i + 1) % n];
@@ -185,7 +187,7 @@ void Bvh::query_cone(std::span<const Triangle> triangles, const Vec3& apex, cons
     const Node& node = nodes_[index];
     bool outside = false;
     for (int k = 0; k < 3 && !outside; ++k)
-      outside = (never_below[k] && node.box.hi[k] < apex[k]) || (never_above[k] && node.box.lo[k] > apex[k]);
+      outside = (never_below[k] && node.box.hi[k] < o[k]) || (never_above[k] && node.box.lo[k] > o[k]);
     if (near && !outside) {
       bool behind = true;
       for (int c = 0; c < 8 && behind; ++c) behind = near->side(node.box.corner(c)) != Sign::Positive;

@@ -95,7 +95,11 @@ Spectrum FootprintIndex::irradiance(const Scene& scene, int tri, const Vec3& x, 
     for (const ConvexPolygon& piece : f.pieces)
       if ((inside = cone_contains(piece, f.apex, x))) break;
     if (!inside) continue;
-    const Vec3 d = x - f.apex;
+    if (f.apex.at_infinity) {
+      e += f.intensity * (std::abs(glm::dot(n, f.apex.p)) / n_len);
+      continue;
+    }
+    const Vec3 d = x - f.apex.p;
     const double r2 = glm::dot(d, d);
     const double r = std::sqrt(r2);
     const double cos_theta = std::abs(glm::dot(n, d)) / (n_len * r);

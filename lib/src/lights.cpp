@@ -14,7 +14,7 @@ constexpr int kFanBeams = 8;
 
 Beam make_beam(const Light& light, int light_index, std::vector<Vec3> corners) {
   Beam b;
-  b.apex = light.position;
+  b.apex = light.kind == LightKind::Directional ? Apex::infinite(light.direction) : Apex(light.position);
   if (orient3d(b.apex, corners[0], corners[1], corners[2]) == Sign::Negative)
     std::reverse(corners.begin(), corners.end());
   b.corners = std::move(corners);
@@ -138,10 +138,73 @@ double spot_integral(const Light& light, const Vec3& a, const ConvexPolygon& who
   return std::abs(total);
 }
 
+// Convex hull of 2D points, counter-clockwise (Andrew's monotone chain).
+std::vector<std::array<double, 2>> convex_hull(std::vector<std::array<double, 2>> p) {
+  std::sort(p.begin(), p.end());
+  p.erase(std::unique(p.begin(), p.end()), p.end());
+  if (p.size() < 3) return p;
+  auto turn = [](const auto& o, const auto& a, const auto& b) {
+    return orient2d(o[0], o[1], a[0], a[1], b[0], b[1]);
+  };
+  std::vector<std::array<double, 2>> h(2 * p.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && turn(h[k - 2], h[k - 1], p[i]) != Sign::Positive) --k;
+    h[k++] = p[i];
+  }
+  for (std::size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && turn(h[k - 2], h[k - 1], p[i - 1]) != Sign::Positive) --k;
+    h[k++] = p[i - 1];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
+// The prism of a directional light: its section is the outline of the scene's
+// box seen along the light (the hull of the projected corners), widened by
+// this fraction of the box's size so that rounding in the projection cannot
+// leave a corner of the scene outside. The light is booked as the flux
+// through that section: what misses every triangle escapes.
+constexpr double kDirectionalMargin = 1e-9;
+
+Beam directional_beam(const Light& light, int light_index, const Bounds3& scene_bounds) {
+  Vec3 u, v;
+  frame(light.direction, u, v);
+  const double size = glm::length(scene_bounds.hi - scene_bounds.lo) +
+                      glm::length(glm::max(glm::abs(scene_bounds.lo), glm::abs(scene_bounds.hi)));
+  const double margin = kDirectionalMargin * std::max(size, 1.0);
+  std::vector<std::array<double, 2>> projected;
+  double depth = 1e300;
+  for (int c = 0; c < 8; ++c) {
+    const Vec3 p = scene_bounds.corner(c);
+    projected.push_back({glm::dot(p, u), glm::dot(p, v)});
+    depth = std::min(depth, glm::dot(p, light.direction));
+  }
+  // A box seen along an axis projects to a rectangle or a point; a flat scene
+  // to a segment: pad those into a polygon too.
+  std::vector<std::array<double, 2>> hull = convex_hull(projected);
+  double cx = 0.0, cy = 0.0;
+  for (const auto& h : hull) cx += h[0] / hull.size(), cy += h[1] / hull.size();
+  if (hull.size() < 3)
+    hull = {{cx - margin, cy - margin}, {cx + margin, cy - margin}, {cx + margin, cy + margin},
+            {cx - margin, cy + margin}};
+  std::vector<Vec3> corners;
+  for (const auto& h : hull) {
+    const double dx = h[0] - cx, dy = h[1] - cy, len = std::hypot(dx, dy);
+    const double grow = len > 0.0 ? 1.0 + margin / len : 1.0;
+    corners.push_back(u * (cx + dx * grow) + v * (cy + dy * grow) + light.direction * (depth - margin));
+  }
+  return make_beam(light, light_index, std::move(corners));
+}
+
 }  // namespace
 
-std::vector<Beam> primary_beams(const Light& light, int light_index) {
+std::vector<Beam> primary_beams(const Light& light, int light_index, const Bounds3& scene_bounds) {
   std::vector<Beam> beams;
+  if (light.kind == LightKind::Directional) {
+    if (!scene_bounds.empty()) beams.push_back(directional_beam(light, light_index, scene_bounds));
+    return beams;
+  }
   const Vec3& o = light.position;
   if (light.kind == LightKind::Spot && light.outer_cone < kMaxFanCone) {
     Vec3 u, v;
@@ -169,10 +232,10 @@ std::vector<Beam> primary_beams(const Light& light, int light_index) {
   return beams;
 }
 
-double falloff_solid_angle(const Light& light, const std::optional<Vec3>& axis,
-                           const ConvexPolygon& poly, const Vec3& apex) {
-  if (light.kind == LightKind::Spot && axis) return spot_integral(light, *axis, poly, apex);
-  return solid_angle(poly, apex);
+double falloff_measure(const Light& light, const std::optional<Vec3>& axis, const ConvexPolygon& poly,
+                       const Apex& apex) {
+  if (light.kind == LightKind::Spot && axis && !apex.at_infinity) return spot_integral(light, *axis, poly, apex.p);
+  return beam_measure(poly, apex);
 }
 
 }  // namespace frustra

@@ -12,9 +12,12 @@ namespace {
 // decision that the edge crosses was exact.
 Vec3 crossing(Vec3 p, Vec3 q, const PointPlane& plane) {
   if (lex_less(q, p)) std::swap(p, q);
-  const Vec3 n = glm::cross(plane.b - plane.a, plane.c - plane.a);
-  const double dp = glm::dot(n, p - plane.a);
-  const double dq = glm::dot(n, q - plane.a);
+  // A plane through an apex at infinity contains the travel direction t.
+  const Vec3 o = plane.a.at_infinity ? plane.b : plane.a.p;
+  const Vec3 n = plane.a.at_infinity ? glm::cross(plane.a.p, plane.c - plane.b)
+                                     : glm::cross(plane.b - plane.a.p, plane.c - plane.a.p);
+  const double dp = glm::dot(n, p - o);
+  const double dq = glm::dot(n, q - o);
   const double t = dp / (dp - dq);
   // The exact decision says the crossing lies strictly inside the segment; keep
   // the rounded parameter inside too.
@@ -79,7 +82,7 @@ ConvexPolygon clip(const ConvexPolygon& poly, const PointPlane& plane) {
   return out;
 }
 
-void normalise_against(ConvexPolygon& poly, const Vec3& apex) {
+void normalise_against(ConvexPolygon& poly, const Apex& apex) {
   auto& v = poly.v;
   // Removing a vertex can make its neighbours' corner degenerate in turn, so
   // sweep until a pass removes nothing.
@@ -99,7 +102,7 @@ void normalise_against(ConvexPolygon& poly, const Vec3& apex) {
   if (v.size() < 3) v.clear();
 }
 
-void orient_positive(ConvexPolygon& poly, const Vec3& apex) {
+void orient_positive(ConvexPolygon& poly, const Apex& apex) {
   for (std::size_t i = 1; i + 1 < poly.v.size(); ++i) {
     const Sign s = orient3d(apex, poly.v[0], poly.v[i], poly.v[i + 1]);
     if (s == Sign::Zero) continue;
@@ -108,14 +111,14 @@ void orient_positive(ConvexPolygon& poly, const Vec3& apex) {
   }
 }
 
-bool cone_contains(const ConvexPolygon& poly, const Vec3& apex, const Vec3& x) {
+bool cone_contains(const ConvexPolygon& poly, const Apex& apex, const Vec3& x) {
   const std::size_t n = poly.v.size();
   for (std::size_t i = 0; i < n; ++i)
     if (orient3d(apex, poly.v[i], poly.v[(i + 1) % n], x) == Sign::Negative) return false;
   return n >= 3;
 }
 
-bool cone_contains_half_open(const ConvexPolygon& poly, const Vec3& apex, const Vec3& x) {
+bool cone_contains_half_open(const ConvexPolygon& poly, const Apex& apex, const Vec3& x) {
   const std::size_t n = poly.v.size();
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3& a = poly.v[i];
@@ -161,11 +164,23 @@ double solid_angle(const ConvexPolygon& poly, const Vec3& apex) {
   return s;
 }
 
-double area(const ConvexPolygon& poly) {
+namespace {
+
+// Twice the vector area of the polygon (the sum of its fan's cross products).
+Vec3 twice_vector_area(const ConvexPolygon& poly) {
   Vec3 s(0.0);
   for (std::size_t i = 1; i + 1 < poly.v.size(); ++i)
     s += glm::cross(poly.v[i] - poly.v[0], poly.v[i + 1] - poly.v[0]);
-  return 0.5 * glm::length(s);
+  return s;
 }
+
+}  // namespace
+
+double beam_measure(const ConvexPolygon& poly, const Apex& apex) {
+  if (!apex.at_infinity) return solid_angle(poly, apex.p);
+  return 0.5 * std::abs(glm::dot(twice_vector_area(poly), apex.p));
+}
+
+double area(const ConvexPolygon& poly) { return 0.5 * glm::length(twice_vector_area(poly)); }
 
 }  // namespace frustra

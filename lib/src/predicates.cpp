@@ -7,6 +7,8 @@
 #include "frustra/predicates.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Exact_rational.h>
+#include <CGAL/Interval_nt.h>
 
 #include <cmath>
 
@@ -59,6 +61,33 @@ Sign orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   ++predicate_stats().filter_failures;
   return counted(from_cgal(CGAL::orientation(K::Point_3(a.x, a.y, a.z), K::Point_3(b.x, b.y, b.z),
                                              K::Point_3(c.x, c.y, c.z), K::Point_3(d.x, d.y, d.z))));
+}
+
+namespace {
+
+// det(t, c - b, d - b) in the number type NT, from the doubles given.
+template <class NT>
+NT det_at_infinity(const Vec3& t, const Vec3& b, const Vec3& c, const Vec3& d) {
+  const NT ux = NT(c.x) - NT(b.x), uy = NT(c.y) - NT(b.y), uz = NT(c.z) - NT(b.z);
+  const NT vx = NT(d.x) - NT(b.x), vy = NT(d.y) - NT(b.y), vz = NT(d.z) - NT(b.z);
+  return NT(t.x) * (uy * vz - uz * vy) + NT(t.y) * (uz * vx - ux * vz) + NT(t.z) * (ux * vy - uy * vx);
+}
+
+}  // namespace
+
+Sign orient3d(const Apex& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  if (!a.at_infinity) return orient3d(a.p, b, c, d);
+  ++predicate_stats().calls;
+  {
+    // Interval arithmetic certifies the sign in all but near-degenerate cases.
+    CGAL::Protect_FPU_rounding<true> rounding;
+    const CGAL::Interval_nt<false> det = det_at_infinity<CGAL::Interval_nt<false>>(a.p, b, c, d);
+    if (det.inf() > 0.0) return Sign::Positive;
+    if (det.sup() < 0.0) return Sign::Negative;
+  }
+  ++predicate_stats().filter_failures;
+  const CGAL::Exact_rational det = det_at_infinity<CGAL::Exact_rational>(a.p, b, c, d);
+  return counted(from_cgal(CGAL::sign(det)));
 }
 
 Sign orient2d(double ax, double ay, double bx, double by, double cx, double cy) {

@@ -56,7 +56,7 @@ SideCount sides_of(const Candidate& c, const ConvexPolygon& t) {
 
 // Removes the cone of `occluder` from `piece`; the parts outside it are appended
 // to `out`.
-void subtract_cone(const ConvexPolygon& piece, const Candidate& occluder, const Vec3& apex,
+void subtract_cone(const ConvexPolygon& piece, const Candidate& occluder, const Apex& apex,
                    std::vector<ConvexPolygon>& out) {
   ConvexPolygon inside = piece, in_part, out_part;
   for (const PointPlane& plane : occluder.cone) {
@@ -152,7 +152,7 @@ SplitResult split_beam(std::span<const Triangle> triangles, std::span<const int>
                        const Beam& beam) {
   SplitResult result;
   result.candidates = candidate_ids.size();
-  const Vec3& apex = beam.apex;
+  const Apex& apex = beam.apex;
 
   std::vector<Candidate> cands;
   cands.reserve(candidate_ids.size());

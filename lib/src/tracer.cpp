@@ -68,7 +68,7 @@ std::vector<Beam> subdivide(const Beam& beam) {
 // new construction, which moves the child's boundary by no more than that.
 constexpr double kSectionMergeFraction = 1e-9;
 
-void clean_section(ConvexPolygon& section, const Vec3& apex) {
+void clean_section(ConvexPolygon& section, const Apex& apex) {
   const Bounds3 b = section.bounds();
   const double size = glm::length(b.hi - b.lo);
   std::vector<Vec3> kept;
@@ -139,7 +139,7 @@ class LightPass {
   }
 
   Spectrum flux_through(const Beam& beam, const ConvexPolygon& poly) const {
-    return beam.intensity * falloff_solid_angle(scene_.lights[beam.light], beam.axis, poly, beam.apex);
+    return beam.intensity * falloff_measure(scene_.lights[beam.light], beam.axis, poly, beam.apex);
   }
 
   // Whether a child carrying `kept` may be traced; if not it ends here, booked
@@ -165,7 +165,7 @@ class LightPass {
   // reflected, on the far side when transmitted, carrying the flux `kept` with
   // the per-band shape of `intensity`. False (and nothing spawned) when the
   // section is degenerate as seen from the new apex.
-  bool spawn(const Beam& parent, const Vec3& apex, ConvexPolygon section, const Triangle& tri,
+  bool spawn(const Beam& parent, const Apex& apex, ConvexPolygon section, const Triangle& tri,
              bool parent_on_front, BeamKind kind, const Spectrum& intensity,
              const std::optional<Vec3>& axis, const Spectrum& kept, std::vector<Beam>& children) const {
     // Seen from a mirror image the section's orientation reverses.
@@ -207,7 +207,9 @@ class LightPass {
     const Vec3 n = tri.normal();
     std::optional<Vec3> axis;
     if (beam.axis) axis = frustra::reflect(*beam.axis, n);
-    const Vec3 image = reflect_point(beam.apex, tri.v[0], n);
+    // The mirror image of the apex; of an apex at infinity, the reflected direction.
+    const Apex image = beam.apex.at_infinity ? Apex::infinite(frustra::reflect(beam.apex.p, glm::normalize(n)))
+                                             : Apex(reflect_point(beam.apex.p, tri.v[0], n));
     if (!spawn(beam, image, piece, tri, front, BeamKind::Reflected, beam.intensity * factor, axis, kept,
                children)) {
       out.ledger.culled += kept;  // degenerate as seen from the image: nothing to carry
@@ -222,7 +224,9 @@ class LightPass {
   // A glass fragment: Fresnel split into a reflected and a refracted child.
   // Refracted corner rays do not meet in one point; the child's apex is the
   // least-squares fit, and the piece is subdivided while the fit's angular error
-  // or the spread of the Fresnel factor over it exceeds the tolerance.
+  // or the spread of the Fresnel factor over it exceeds the tolerance. Parallel
+  // rays (an apex at infinity) stay parallel through a flat interface, with one
+  // Fresnel factor: exact, with nothing to fit.
   double refract_piece(const Beam& beam, const ConvexPolygon& piece, const Triangle& tri, bool front,
                        const Material& mat, int depth, double fragment_flux, double scale,
                        BeamResult& out, std::vector<Beam>& children) {
@@ -237,20 +241,22 @@ class LightPass {
       const double c = -glm::dot(d, facing);
       return thin ? fresnel_thin_sheet(c, mat.ior) : fresnel_dielectric(c, n1, n2);
     };
+    auto transmitted = [&](const Vec3& d) { return thin ? std::optional<Vec3>(d) : frustra::refract(d, facing, n1, n2); };
+    if (beam.apex.at_infinity) {
+      const std::optional<Vec3> t = transmitted(beam.apex.p);
+      if (!t) return reflect_piece(beam, piece, tri, front, Spectrum(1.0), flux, whole, out, children);
+      return fresnel_split(beam, piece, tri, front, reflectance(beam.apex.p), Apex::infinite(glm::normalize(*t)),
+                           flux, whole, out, children);
+    }
     std::vector<Vec3> dirs;
     double r_min = 1.0, r_max = 0.0;
     bool any_tir = false, all_tir = true;
     for (const Vec3& q : piece.v) {
-      const Vec3 d = glm::normalize(q - beam.apex);
+      const Vec3 d = glm::normalize(q - beam.apex.p);
       const double r = reflectance(d);
       r_min = std::min(r_min, r);
       r_max = std::max(r_max, r);
-      if (thin) {
-        dirs.push_back(d);
-        all_tir = false;
-        continue;
-      }
-      const std::optional<Vec3> t = frustra::refract(d, facing, n1, n2);
+      const std::optional<Vec3> t = transmitted(d);
       any_tir |= !t;
       all_tir &= !t;
       if (t) dirs.push_back(*t);
@@ -263,11 +269,12 @@ class LightPass {
       return ended;
     };
     if (any_tir && !all_tir && may_subdivide) return split_on();
-    const double r = reflectance(glm::normalize(piece.centroid() - beam.apex));
+    const Vec3 c = piece.centroid();
+    const double r = reflectance(glm::normalize(c - beam.apex.p));
     if (all_tir || (any_tir && r >= 1.0))
       return reflect_piece(beam, piece, tri, front, Spectrum(1.0), flux, whole, out, children);
     double error = 0.0;
-    Vec3 apex = beam.apex;
+    Vec3 apex = beam.apex.p;
     if (!thin && dirs.size() == piece.v.size()) {
       apex = fit_virtual_apex(piece.v, dirs, error);
       if (!std::isfinite(apex.x + apex.y + apex.z)) error = kPi;
@@ -279,17 +286,25 @@ class LightPass {
     if (!std::isfinite(apex.x + apex.y + apex.z) || any_tir) {
       // At the subdivision cap with a fit that failed: the centroid's refracted
       // ray, traced back as far as the parent's apex lies.
-      const Vec3 c = piece.centroid();
-      const std::optional<Vec3> t = frustra::refract(glm::normalize(c - beam.apex), facing, n1, n2);
-      apex = c - (t ? *t : glm::normalize(c - beam.apex)) * glm::length(c - beam.apex);
+      const Vec3 d = glm::normalize(c - beam.apex.p);
+      const std::optional<Vec3> t = transmitted(d);
+      apex = c - (t ? *t : d) * glm::length(c - beam.apex.p);
     }
+    return fresnel_split(beam, piece, tri, front, r, apex, flux, whole, out, children);
+  }
+
+  // Reflects r of a glass piece's flux and sends the rest on as a refracted
+  // child from `apex`. Returns the flux that ended here.
+  double fresnel_split(const Beam& beam, const ConvexPolygon& piece, const Triangle& tri, bool front, double r,
+                       const Apex& apex, const Spectrum& flux, double whole, BeamResult& out,
+                       std::vector<Beam>& children) const {
     double ended = reflect_piece(beam, piece, tri, front, Spectrum(r), flux, whole, out, children);
     const Spectrum kept = flux * (1.0 - r);
     if (!admit(beam, kept, whole, out)) return ended + sum(kept);
-    // Uniform over the child by construction: its flux over its solid angle.
-    const double omega = solid_angle(piece, apex);
-    if (!(omega > 0.0) || !spawn(beam, apex, piece, tri, front, BeamKind::Refracted, kept / omega,
-                                 std::nullopt, kept, children)) {
+    // Uniform over the child by construction: its flux over its measure.
+    const double measure = beam_measure(piece, apex);
+    if (!(measure > 0.0) || !spawn(beam, apex, piece, tri, front, BeamKind::Refracted, kept / measure,
+                                   std::nullopt, kept, children)) {
       out.ledger.culled += kept;
       ++out.stats.culled;
       return ended + sum(kept);
@@ -398,12 +413,11 @@ LightTransport trace_lights(const Scene& scene, const TraceOptions& options) {
     const Light& light = scene.lights[l];
     LedgerEntry entry;
     entry.light = light.name.empty() ? "light " + std::to_string(l) : light.name;
-    if (light.kind == LightKind::Directional) {
-      out.stats.warnings.push_back("light '" + entry.light +
-                                   "': directional lights are not traced yet; it is left out");
-    } else {
-      entry.emitted = light.flux();
-      for (Beam& b : primary_beams(light, int(l))) beams.push_back(std::move(b));
+    // A directional light emits what crosses the section of its prism.
+    entry.emitted = light.flux();
+    for (Beam& b : primary_beams(light, int(l), scene.bounds())) {
+      if (light.kind == LightKind::Directional) entry.emitted += b.intensity * beam_measure(b.base(), b.apex);
+      beams.push_back(std::move(b));
     }
     light_flux.push_back(sum(entry.emitted));
     out.ledger.lights.push_back(entry);

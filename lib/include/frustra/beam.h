@@ -1,7 +1,9 @@
 // The beam: a convex polygonal cone of light leaving an apex (the light itself,
-// or later a virtual source), with its light and its place in the beam tree.
+// or later a virtual source; at infinity the cone is a prism), with its light
+// and its place in the beam tree.
 #pragma once
 
+#include "frustra/apex.h"
 #include "frustra/math.h"
 #include "frustra/polygon.h"
 #include "frustra/spectrum.h"
@@ -15,7 +17,7 @@ namespace frustra {
 enum class BeamKind { Primary, Reflected, Refracted, Escaped };
 
 struct Beam {
-  Vec3 apex;
+  Apex apex;
   // Points on the beam's edge rays, in the order that makes
   // orient3d(apex, c[i], c[i+1], c[i+2]) Positive: the beam is the intersection
   // of the positive sides of the planes (apex, c[i], c[i+1]). Stored once and
@@ -27,9 +29,11 @@ struct Beam {
   // None for primary beams, whose apex is the light itself.
   std::optional<PointPlane> near;
   int light = 0;
-  // Radiant intensity about the apex, W/sr per band, before the light's own
-  // angular falloff: the light's, times the reflectances met on the way (for a
-  // refracted beam, its flux over its solid angle: uniform by construction).
+  // Light per unit of the beam's measure (see beam_measure), per band, before
+  // the light's own angular falloff: radiant intensity about a finite apex
+  // (W/sr), irradiance across the rays for an apex at infinity (W/m^2). The
+  // light's, times the reflectances met on the way (for a refracted beam, its
+  // flux over its measure: uniform by construction).
   Spectrum intensity{0.0};
   // The spot light's axis as seen in this beam's frame (each mirror reflects
   // it), so that the falloff of a direction w here is f(axis . w). None when

@@ -45,7 +45,7 @@ class Bvh {
   // Conservative: no triangle that touches the cone is missed.
   // With `near`, boxes and triangles wholly on its non-positive side are left
   // out too (the beam cannot reach them).
-  void query_cone(std::span<const Triangle> triangles, const Vec3& apex, const ConvexPolygon& section,
+  void query_cone(std::span<const Triangle> triangles, const Apex& apex, const ConvexPolygon& section,
                   const PointPlane* near, std::vector<int>& out) const;
 
  private:

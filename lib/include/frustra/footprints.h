@@ -2,7 +2,8 @@
 //
 // A footprint is one beam's visible part of one receiver triangle: convex
 // pieces with the beam's apex and intensity, so that the irradiance at any of
-// their points is E = I f(w) cos(theta) / r^2 exactly, with no light map and no
+// their points is E = I f(w) cos(theta) / r^2 exactly (E = E0 cos(theta) from
+// an apex at infinity), with no light map and no
 // resolution. The index answers "what irradiance reaches this point of this
 // triangle" for the camera pass.
 #pragma once
@@ -26,9 +27,9 @@ struct Footprint {
   int light = 0;
   std::int64_t beam = 0;
   bool front = true;                  // which side of the triangle the light reached
-  Vec3 apex;
+  Apex apex;
   ConvexPolygon beam_section;         // the beam's corners, for the half-open rule
-  Spectrum intensity{0.0};            // W/sr before the light's falloff
+  Spectrum intensity{0.0};            // W/sr (W/m^2 at infinity) before the falloff
   std::optional<Vec3> axis;           // the spot falloff's axis in the beam's frame
   std::vector<ConvexPolygon> pieces;  // convex, on the triangle, inside positive
   Bounds3 bounds;

@@ -11,16 +11,19 @@
 
 namespace frustra {
 
-// Primary beams of a point or spot light. Together they cover every direction
-// the light emits into (the sphere for a point light, a polygonal cone
-// circumscribing the outer cone for a spot light), and neighbouring beams share
-// their side planes exactly, so no direction is lost or counted twice.
-std::vector<Beam> primary_beams(const Light& light, int light_index);
+// Primary beams of a light. Together they cover every direction the light
+// emits into (the sphere for a point light, a polygonal cone circumscribing the
+// outer cone for a spot light), and neighbouring beams share their side planes
+// exactly, so no direction is lost or counted twice. A directional light gets
+// one prism (apex at infinity) whose section covers `scene_bounds` as seen
+// along the light; none when the scene is empty.
+std::vector<Beam> primary_beams(const Light& light, int light_index, const Bounds3& scene_bounds = {});
 
 // Integral of the spot falloff of `light` about `axis` over the directions
-// from `apex` through `poly`; without an axis, the solid angle (steradians).
-// The flux of a beam through the polygon is its intensity times this.
-double falloff_solid_angle(const Light& light, const std::optional<Vec3>& axis,
-                           const ConvexPolygon& poly, const Vec3& apex);
+// from `apex` through `poly`; without an axis, the beam's measure of the
+// polygon (see beam_measure). The flux of a beam through the polygon is its
+// intensity times this.
+double falloff_measure(const Light& light, const std::optional<Vec3>& axis, const ConvexPolygon& poly,
+                       const Apex& apex);
 
 }  // namespace frustra

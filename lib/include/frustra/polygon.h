@@ -14,10 +14,16 @@
 namespace frustra {
 
 // A plane through three points, oriented by (b - a) x (c - a). Only its points
-// are stored: every side test is orient3d on them.
+// are stored: every side test is orient3d on them. The first may be an apex at
+// infinity: then it is the plane through b and c along the travel direction
+// (a side plane of a prism beam).
 struct PointPlane {
-  Vec3 a, b, c;
+  Apex a;
+  Vec3 b, c;
   Sign side(const Vec3& p) const { return orient3d(a, b, c, p); }
+  // The side an apex lies on, for a plane through three finite points (an
+  // apex at infinity lies on the side its light comes from).
+  Sign side(const Apex& p) const { return orient3d(a.p, b, c, p); }
   PointPlane flipped() const { return {a, c, b}; }
 };
 
@@ -47,23 +53,23 @@ ConvexPolygon clip(const ConvexPolygon& poly, const PointPlane& plane);
 // fewer than three vertices remain. Exact: after it, every side plane
 // (apex, v[i], v[i+1]) has the whole polygon on its positive side, so the cone
 // tests below are sound.
-void normalise_against(ConvexPolygon& poly, const Vec3& apex);
+void normalise_against(ConvexPolygon& poly, const Apex& apex);
 
 // Reverses the polygon if needed so that, seen from `apex`, its cone is the
 // intersection of the positive sides of the planes (apex, v[i], v[i+1]).
 // Decided on the first non-degenerate corner: use it on input polygons, whose
 // corners are exact, and keep the orientation through splits.
-void orient_positive(ConvexPolygon& poly, const Vec3& apex);
+void orient_positive(ConvexPolygon& poly, const Apex& apex);
 
 // Whether the ray from `apex` through x passes through the polygon (positively
 // oriented and strictly convex), boundary included. Exact.
-bool cone_contains(const ConvexPolygon& poly, const Vec3& apex, const Vec3& x);
+bool cone_contains(const ConvexPolygon& poly, const Apex& apex, const Vec3& x);
 
 // The same with a half-open rule, for polygons that tile the directions about
 // `apex` (the sections of beams): a point exactly on a side plane belongs to the
 // polygon that owns that side, and of two polygons sharing a side exactly one
 // does, because the side's vertices come in opposite orders in the two. Exact.
-bool cone_contains_half_open(const ConvexPolygon& poly, const Vec3& apex, const Vec3& x);
+bool cone_contains_half_open(const ConvexPolygon& poly, const Apex& apex, const Vec3& x);
 
 // Cuts a convex polygon into smaller convex pieces that tile it: a polygon
 // into the fan of triangles from its first vertex, a triangle into four through
@@ -75,6 +81,12 @@ std::vector<ConvexPolygon> subdivide(const ConvexPolygon& poly);
 // formula of Van Oosterom and Strackee (1983) over a fan of triangles.
 double solid_angle(const ConvexPolygon& poly, const Vec3& apex);
 double solid_angle(const Vec3& apex, const Vec3& a, const Vec3& b, const Vec3& c);
+
+// The measure of the directions of the beam from `apex` through the polygon:
+// its solid angle for a finite apex, its area across the rays (m^2, the area
+// projected along the travel direction) for an apex at infinity. A beam's flux
+// through the polygon is its intensity per unit of this measure times it.
+double beam_measure(const ConvexPolygon& poly, const Apex& apex);
 
 // Area of the polygon (m^2).
 double area(const ConvexPolygon& poly);

@@ -5,6 +5,7 @@
 // given; ZERO is a real case for the caller to handle, never rounding noise.
 #pragma once
 
+#include "frustra/apex.h"
 #include "frustra/math.h"
 
 #include <cstdint>
@@ -18,6 +19,15 @@ inline Sign operator-(Sign s) { return static_cast<Sign>(-static_cast<int>(s)); 
 // Sign of the orientation of (a, b, c, d): Positive when d lies on the side of
 // the plane through a, b, c towards which (b - a) x (c - a) points.
 Sign orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
+
+// The same with a homogeneous first point: for an apex at infinity (light
+// travelling along t) it is the limit of orient3d(x - s t, b, c, d) as s grows,
+// sign det(t, c - b, d - b); for a finite apex, orient3d above. And with the
+// apex last, for the side of a plane it lies on (an odd permutation).
+Sign orient3d(const Apex& a, const Vec3& b, const Vec3& c, const Vec3& d);
+inline Sign orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Apex& d) {
+  return -orient3d(d, a, b, c);
+}
 
 // Orientation of (a, b, c) in the plane, on the coordinates (u, v) = (axis0, axis1).
 Sign orient2d(double ax, double ay, double bx, double by, double cx, double cy);
