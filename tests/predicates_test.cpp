@@ -71,6 +71,42 @@ TEST(Predicates, ExactlyCoplanarIsZero) {
   EXPECT_GE(predicate_stats().filter_failures - failures_before, 1900u);
 }
 
+// An apex at infinity is the limit of far finite apexes: upstream along the
+// light, far enough that the sign has settled (checked at two distances).
+TEST(Predicates, ApexAtInfinityIsTheLimitOfFarApexes) {
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int compared = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const Vec3 t = glm::normalize(Vec3(u(rng), u(rng), u(rng)));
+    const Vec3 b(u(rng), u(rng), u(rng)), c(u(rng), u(rng), u(rng)), d(u(rng), u(rng), u(rng));
+    const Vec3 x(u(rng), u(rng), u(rng));
+    const Sign far = orient3d(x - t * 1e6, b, c, d), farther = orient3d(x - t * 1e8, b, c, d);
+    if (far != farther) continue;  // nearly degenerate: the limit is not reached yet
+    ++compared;
+    ASSERT_EQ(orient3d(Apex::infinite(t), b, c, d), far) << k;
+    ASSERT_EQ(orient3d(b, c, d, Apex::infinite(t)), orient3d(b, c, d, x - t * 1e6)) << k;
+  }
+  EXPECT_GT(compared, 1900);
+}
+
+// A plane that contains the travel direction exactly gives zero, however the
+// coordinates round: the rational fallback decides it.
+TEST(Predicates, ApexAtInfinityIsExactOnDegenerateInput) {
+  std::mt19937_64 rng(23);
+  std::uniform_int_distribution<int> n(-1000, 1000);
+  for (int k = 0; k < 500; ++k) {
+    const Vec3 t(n(rng) / 7.0, n(rng) / 3.0, n(rng) / 11.0);  // not dyadic
+    const Vec3 b(1e3 + n(rng) / 64.0, n(rng) / 64.0, n(rng) / 64.0);
+    const Vec3 e(n(rng) / 8.0, n(rng) / 8.0, n(rng) / 8.0);
+    // d - b = 2 (c - b): collinear with the edge, so the plane through b, c
+    // along t contains d whatever t is.
+    const Vec3 c = b + e, d = b + e * 2.0;
+    ASSERT_EQ(orient3d(Apex::infinite(t), b, c, d), Sign::Zero) << k;
+    ASSERT_NE(orient3d(Apex::infinite(t), b, c, d + Vec3(0, 0, 1e-9)), Sign::Zero) << k;
+  }
+}
+
 TEST(Predicates, Collinear) {
   EXPECT_TRUE(collinear({0, 0, 0}, {1, 1, 1}, {3, 3, 3}));
   EXPECT_FALSE(collinear({0, 0, 0}, {1, 1, 1}, {3, 3, 3.0000000000001}));

@@ -12,10 +12,18 @@ namespace {
 // decision that the edge crosses was exact.
 Vec3 crossing(Vec3 p, Vec3 q, const PointPlane& plane) {
   if (lex_less(q, p)) std::swap(p, q);
-  // A plane through an apex at infinity contains the travel direction t.
-  const Vec3 o = plane.a.at_infinity ? plane.b : plane.a.p;
-  const Vec3 n = plane.a.at_infinity ? glm::cross(plane.a.p, plane.c - plane.b)
-                                     : glm::cross(plane.b - plane.a.p, plane.c - plane.a.p);
+  // A plane through an apex at infinity contains the travel direction t; it is
+  // measured from the lesser of b and c, so that the plane and its flip (a
+  // neighbouring beam's side) give negated distances, bit for bit.
+  Vec3 o = plane.a.p, n;
+  if (plane.a.at_infinity) {
+    const bool swapped = lex_less(plane.c, plane.b);
+    o = swapped ? plane.c : plane.b;
+    n = glm::cross(plane.a.p, (swapped ? plane.b : plane.c) - o);
+    if (swapped) n = -n;
+  } else {
+    n = glm::cross(plane.b - o, plane.c - o);
+  }
   const double dp = glm::dot(n, p - o);
   const double dq = glm::dot(n, q - o);
   const double t = dp / (dp - dq);

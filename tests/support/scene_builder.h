@@ -40,6 +40,24 @@ inline void add_point_light(Scene& s, Vec3 position, Spectrum intensity) {
   s.lights.push_back(l);
 }
 
+// A directional light travelling along `direction` (normalised here) with
+// irradiance `irradiance` (W/m^2 per band) across its rays.
+inline void add_directional_light(Scene& s, Vec3 direction, Spectrum irradiance) {
+  Light l;
+  l.name = numbered("sun", s.lights.size());
+  l.kind = LightKind::Directional;
+  l.direction = glm::normalize(direction);
+  l.intensity = irradiance;
+  s.lights.push_back(l);
+}
+
+// Appends triangle a, b, c wound so that its normal points away from `inside`
+// (for the faces of a closed solid).
+inline void add_outward(Scene& s, Vec3 a, Vec3 b, Vec3 c, Vec3 inside, int material) {
+  if (glm::dot(glm::cross(b - a, c - a), a - inside) < 0.0) std::swap(b, c);
+  s.triangles.push_back({{a, b, c}, material});
+}
+
 // A camera at `eye` looking at `target` with +Y up.
 inline void add_camera(Scene& s, Vec3 eye, Vec3 target, double yfov, double aspect) {
   Camera c;
