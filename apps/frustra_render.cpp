@@ -16,6 +16,10 @@
 
 namespace {
 
+// Bands for a dispersive scene when none are asked for: 12.5 nm each, fine
+// enough that a prism's spectrum shows no banding at ordinary image sizes.
+constexpr int kDefaultSpectralBands = 32;
+
 double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
@@ -61,6 +65,15 @@ int main(int argc, char** argv) {
   cli.add_option("--glass", glass, "auto: glass without KHR_materials_volume is a thin sheet; "
                                    "solid: every glass material is a solid")
       ->check(CLI::IsMember({"auto", "solid"}))->capture_default_str();
+  int spectral = 0;
+  bool rgb = false;
+  auto* spectral_opt = cli.add_option("--spectral", spectral,
+                                      "wavelength bands over 380-780 nm for dispersive glass (CIE 1931 "
+                                      "observer to linear sRGB); default 32 when the scene has dispersion")
+                           ->check(CLI::Range(3, 4096));
+  cli.add_flag("--rgb", rgb, "three bands at 650, 550 and 450 nm, one per channel (the default "
+                             "for scenes without dispersion)")
+      ->excludes(spectral_opt);
   cli.add_flag("-q,--quiet", quiet, "no progress bars");
   try {
     cli.parse(argc, argv);
@@ -81,6 +94,10 @@ int main(int argc, char** argv) {
     const double load_s = seconds_since(t_load);
 
     trace.threads = threads;
+    bool dispersive = false;
+    for (const frustra::Material& m : scene.materials) dispersive |= m.kind == frustra::MaterialKind::Glass && m.dispersive();
+    if (spectral == 0 && dispersive && !rgb) spectral = kDefaultSpectralBands;
+    trace.bands = spectral > 0 ? frustra::Bands::spectral(spectral) : frustra::Bands::rgb();
     trace.solid_glass = glass == "solid";
     frustra::app::ProgressBar light_bar("light pass", !quiet);
     trace.progress = [&](double f) { light_bar.update(f); };
@@ -114,12 +131,12 @@ int main(int argc, char** argv) {
     std::fprintf(stderr,
                  "frustra: %zu triangles, %llu beams split (%llu quartered, %llu reflected, %llu "
                  "refracted, depth %d), %llu fragments, %zu footprints; load %.2f s, light pass "
-                 "%.2f s, camera pass %.2f s (%dx%d, %d spp)\n",
+                 "%.2f s, camera pass %.2f s (%dx%d, %d spp, %s)\n",
                  scene.triangles.size(), (unsigned long long)st.beams,
                  (unsigned long long)st.subdivided, (unsigned long long)st.reflected,
                  (unsigned long long)st.refracted, st.max_generation, (unsigned long long)st.fragments,
                  transport.footprints.size(), load_s, st.seconds, cam_s, film.width, film.height,
-                 nx * ny);
+                 nx * ny, spectral > 0 ? (std::to_string(spectral) + " spectral bands").c_str() : "rgb bands");
     std::fprintf(stderr,
                  "predicates: %llu calls, %llu past the static float filter (to CGAL's exact "
                  "predicates); largest partition correction %.1e\n",

@@ -15,6 +15,7 @@ add_library(frustra SHARED
   src/bvh.cpp
   src/lights.cpp
   src/optics.cpp
+  src/spectrum.cpp
   src/splitter.cpp
   src/ledger.cpp
   src/footprints.cpp

@@ -271,10 +271,13 @@ void Loader::load_materials() {
       if (ext == "KHR_materials_transmission") transmission = number(value, "transmissionFactor", 0.0);
       if (ext == "KHR_materials_ior") mat.ior = number(value, "ior", 1.5);
       if (ext == "KHR_materials_volume") volume = number(value, "thicknessFactor", 0.0) > 0.0;
+      if (ext == "KHR_materials_dispersion") mat.dispersion = number(value, "dispersion", 0.0);
       if (ext == "KHR_materials_emissive_strength")
         emissive_strength = number(value, "emissiveStrength", 1.0);
     }
     if (!std::isfinite(mat.ior) || mat.ior < 1.0) fail(element, "ior must be a finite number >= 1");
+    if (!std::isfinite(mat.dispersion) || mat.dispersion < 0.0)
+      fail(element, "KHR_materials_dispersion.dispersion must be a finite number >= 0");
     const std::vector<double>& em = src.emissiveFactor;
     if (em.size() >= 3) mat.emission = Spectrum(em[0], em[1], em[2]) * emissive_strength;
     const double metallic = pbr.metallicFactor, roughness = pbr.roughnessFactor;

@@ -182,6 +182,7 @@ class LightPass {
     // does not (a fit gone wrong) would turn the cone inside out.
     if (child.near->side(apex) != Sign::Negative) return false;
     child.light = parent.light;
+    child.band = parent.band;
     child.axis = axis;
     child.intensity = intensity;
     // The child carries exactly what its parent booked for it: rescale for the
@@ -236,10 +237,11 @@ class LightPass {
     const Vec3 n = glm::normalize(tri.normal());
     const Vec3 facing = front ? n : -n;  // towards the side the light comes from
     const bool thin = mat.thin_walled && !options_.solid_glass;
-    const double n1 = thin || front ? 1.0 : mat.ior, n2 = thin || !front ? 1.0 : mat.ior;
+    const double ior = beam.band >= 0 ? mat.ior_at(options_.bands.wavelength[beam.band]) : mat.ior;
+    const double n1 = thin || front ? 1.0 : ior, n2 = thin || !front ? 1.0 : ior;
     auto reflectance = [&](const Vec3& d) {
       const double c = -glm::dot(d, facing);
-      return thin ? fresnel_thin_sheet(c, mat.ior) : fresnel_dielectric(c, n1, n2);
+      return thin ? fresnel_thin_sheet(c, ior) : fresnel_dielectric(c, n1, n2);
     };
     auto transmitted = [&](const Vec3& d) { return thin ? std::optional<Vec3>(d) : frustra::refract(d, facing, n1, n2); };
     if (beam.apex.at_infinity) {
@@ -363,7 +365,18 @@ class LightPass {
         continue;
       }
       if (mat.kind == MaterialKind::Glass) {
-        finished += refract_piece(beam, frag.polygon, tri, frag.front, mat, 0, 0.0, scale, out, reflected);
+        if (!mat.dispersive() || beam.band >= 0) {
+          finished += refract_piece(beam, frag.polygon, tri, frag.front, mat, 0, 0.0, scale, out, reflected);
+          continue;
+        }
+        // Dispersion: one beam per band from here on, each with its share of
+        // every channel (the shares sum to one, so the flux is unchanged).
+        for (std::size_t k = 0; k < options_.bands.size(); ++k) {
+          Beam banded = beam;
+          banded.band = int(k);
+          banded.intensity *= options_.bands.colour[k];
+          finished += refract_piece(banded, frag.polygon, tri, frag.front, mat, 0, 0.0, scale, out, reflected);
+        }
         continue;
       }
       finished += sum(flux);

@@ -29,6 +29,9 @@ struct Beam {
   // None for primary beams, whose apex is the light itself.
   std::optional<PointPlane> near;
   int light = 0;
+  // The wavelength band (see Bands) once the beam has been dispersed; -1 while
+  // it carries all bands together (its ior is then the material's own).
+  int band = -1;
   // Light per unit of the beam's measure (see beam_measure), per band, before
   // the light's own angular falloff: radiant intensity about a finite apex
   // (W/sr), irradiance across the rays for an apex at infinity (W/m^2). The

@@ -10,6 +10,7 @@
 
 #include <memory>
 #include <optional>
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -22,9 +23,19 @@ struct Material {
   MaterialKind kind = MaterialKind::Diffuse;
   Spectrum base_color{1.0};  // albedo (diffuse) or reflectance (mirror)
   Spectrum emission{0.0};    // emitted radiance seen by the camera, W/(m^2 sr)
-  double ior = 1.5;
+  double ior = 1.5;         // at the d line (587.6 nm) when dispersive
+  double dispersion = 0.0;  // KHR_materials_dispersion: 20 / Abbe number; 0 = none
   bool double_sided = false;
   bool thin_walled = true;  // glass without KHR_materials_volume
+
+  bool dispersive() const { return dispersion > 0.0; }
+  // The ior at wavelength lambda (nm), by KHR_materials_dispersion's formula:
+  // n = max(n_d + (n_d - 1) / V (523655 / lambda^2 - 1.5168), 1), V = 20 / D.
+  double ior_at(double lambda_nm) const {
+    if (!dispersive()) return ior;
+    const double abbe = 20.0 / dispersion;
+    return std::max(ior + (ior - 1.0) / abbe * (523655.0 / (lambda_nm * lambda_nm) - 1.5168), 1.0);
+  }
 };
 
 enum class LightKind { Point, Spot, Directional };

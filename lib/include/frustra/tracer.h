@@ -7,6 +7,7 @@
 #include "frustra/footprints.h"
 #include "frustra/ledger.h"
 #include "frustra/scene.h"
+#include "frustra/spectrum.h"
 
 #include <cstdint>
 #include <functional>
@@ -32,6 +33,8 @@ struct TraceOptions {
   int max_fragment_subdivision = 1;
   // Treat thin-walled glass (no KHR_materials_volume) as solid.
   bool solid_glass = false;
+  // The wavelength bands a beam is split into where it meets dispersive glass.
+  Bands bands = Bands::rgb();
   // A beam with more candidate triangles than this is quartered (up to
   // max_subdivision times) before it is split: it keeps the per-beam work
   // bounded so that cost follows the visible fragments, not the scene size.
