@@ -88,7 +88,7 @@ int main(int argc, char** argv) {
     const auto t_load = std::chrono::steady_clock::now();
     const frustra::LightUnits units = unit_name == "radiometric" ? frustra::LightUnits::Radiometric
                                                                  : frustra::LightUnits::Photometric;
-    const frustra::Scene scene = frustra::load_gltf(scene_path, {units});
+    const frustra::Scene scene = frustra::load_gltf(scene_path, {units, glass == "solid"});
     for (const std::string& w : scene.warnings) std::cerr << "warning: " << w << "\n";
     const frustra::Camera& cam = scene.camera(camera);  // fail before the light pass
     const double load_s = seconds_since(t_load);
@@ -98,7 +98,6 @@ int main(int argc, char** argv) {
     for (const frustra::Material& m : scene.materials) dispersive |= m.kind == frustra::MaterialKind::Glass && m.dispersive();
     if (spectral == 0 && dispersive && !rgb) spectral = kDefaultSpectralBands;
     trace.bands = spectral > 0 ? frustra::Bands::spectral(spectral) : frustra::Bands::rgb();
-    trace.solid_glass = glass == "solid";
     frustra::app::ProgressBar light_bar("light pass", !quiet);
     trace.progress = [&](double f) { light_bar.update(f); };
     const frustra::LightTransport transport = frustra::trace_lights(scene, trace);

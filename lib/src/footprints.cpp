@@ -1,5 +1,7 @@
 #include "frustra/footprints.h"
 
+#include "frustra/optics.h"
+
 #include "frustra/scene.h"
 
 #include <algorithm>
@@ -95,8 +97,10 @@ Spectrum FootprintIndex::irradiance(const Scene& scene, int tri, const Vec3& x, 
     for (const ConvexPolygon& piece : f.pieces)
       if ((inside = cone_contains(piece, f.apex, x))) break;
     if (!inside) continue;
+    const Spectrum medium =
+        f.medium_entry ? transmittance(f.extinction, path_in_medium(f.apex, *f.medium_entry, x)) : Spectrum(1.0);
     if (f.apex.at_infinity) {
-      e += f.intensity * (std::abs(glm::dot(n, f.apex.p)) / n_len);
+      e += f.intensity * medium * (std::abs(glm::dot(n, f.apex.p)) / n_len);
       continue;
     }
     const Vec3 d = x - f.apex.p;
@@ -104,7 +108,7 @@ Spectrum FootprintIndex::irradiance(const Scene& scene, int tri, const Vec3& x, 
     const double r = std::sqrt(r2);
     const double cos_theta = std::abs(glm::dot(n, d)) / (n_len * r);
     const double fall = f.axis ? scene.lights[f.light].falloff(d / r, *f.axis) : 1.0;
-    e += f.intensity * (fall * cos_theta / r2);
+    e += f.intensity * medium * (fall * cos_theta / r2);
   }
   return e;
 }

@@ -270,7 +270,25 @@ void Loader::load_materials() {
       }
       if (ext == "KHR_materials_transmission") transmission = number(value, "transmissionFactor", 0.0);
       if (ext == "KHR_materials_ior") mat.ior = number(value, "ior", 1.5);
-      if (ext == "KHR_materials_volume") volume = number(value, "thicknessFactor", 0.0) > 0.0;
+      if (ext == "KHR_materials_volume") {
+        volume = number(value, "thicknessFactor", 0.0) > 0.0;
+        mat.attenuation_distance =
+            number(value, "attenuationDistance", std::numeric_limits<double>::infinity());
+        if (value.Has("attenuationColor")) {
+          const tinygltf::Value& c = value.Get("attenuationColor");
+          if (!c.IsArray() || c.ArrayLen() != 3)
+            fail(element, "KHR_materials_volume.attenuationColor must be an array of 3 numbers");
+          for (int k = 0; k < 3; ++k) {
+            const tinygltf::Value& x = c.Get(k);
+            mat.attenuation_color[k] = x.IsNumber() ? x.GetNumberAsDouble() : -1.0;
+          }
+        }
+        for (int k = 0; k < 3; ++k)
+          if (!(mat.attenuation_color[k] >= 0.0 && mat.attenuation_color[k] <= 1.0))
+            fail(element, "KHR_materials_volume.attenuationColor must be numbers in [0, 1]");
+        if (!(mat.attenuation_distance > 0.0))
+          fail(element, "KHR_materials_volume.attenuationDistance must be a positive number");
+      }
       if (ext == "KHR_materials_dispersion") mat.dispersion = number(value, "dispersion", 0.0);
       if (ext == "KHR_materials_emissive_strength")
         emissive_strength = number(value, "emissiveStrength", 1.0);
@@ -283,8 +301,8 @@ void Loader::load_materials() {
     const double metallic = pbr.metallicFactor, roughness = pbr.roughnessFactor;
     if (transmission >= 1.0 && roughness <= kSmoothRoughness) {
       mat.kind = MaterialKind::Glass;
-      mat.thin_walled = !volume;
-      if (!volume)
+      mat.thin_walled = !volume && !options_.solid_glass;
+      if (mat.thin_walled)
         warn(element + " ('" + mat.name + "'): glass without KHR_materials_volume is a thin sheet "
              "(light passes undeviated); give the material a thickness (KHR_materials_volume "
              "thicknessFactor > 0) or run with --glass solid to make it a refracting solid");

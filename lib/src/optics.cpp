@@ -7,6 +7,21 @@
 
 namespace frustra {
 
+double path_in_medium(const Apex& apex, const PointPlane& entry, const Vec3& x) {
+  const Vec3 o = entry.a.p;
+  const Vec3 n = glm::cross(entry.b - o, entry.c - o);
+  const Vec3 d = apex.ray_to(x);
+  // The ray meets the entry plane at x - s d.
+  const double s = glm::dot(n, x - o) / glm::dot(n, d);
+  return std::isfinite(s) ? std::max(0.0, s) * glm::length(d) : 0.0;
+}
+
+Spectrum transmittance(const Spectrum& extinction, double length) {
+  Spectrum t;
+  for (int c = 0; c < 3; ++c) t[c] = extinction[c] == 0.0 || length <= 0.0 ? 1.0 : std::exp(-extinction[c] * length);
+  return t;
+}
+
 double fresnel_dielectric(double cos_i, double n1, double n2) {
   cos_i = std::clamp(cos_i, 0.0, 1.0);
   const double eta = n1 / n2;

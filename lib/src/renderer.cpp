@@ -21,13 +21,15 @@ constexpr double kMinCameraWeight = 1e-4;
 
 // Radiance reaching the camera along `ray`: light -> (mirror | glass)* ->
 // diffuse surface -> (mirror | glass)* -> camera. Glass splits the ray into
-// its Fresnel-weighted reflection and refraction.
+// its Fresnel-weighted reflection and refraction; inside an attenuating solid
+// (`medium`) each segment is weighted by its Beer-Lambert transmittance.
 Spectrum radiance(const Scene& scene, const FootprintIndex& footprints, Ray ray, Spectrum weight,
-                  int bounces, int from) {
+                  int bounces, int from, const Material* medium) {
   for (; bounces <= kMaxCameraBounces && std::max({weight.x, weight.y, weight.z}) >= kMinCameraWeight;
        ++bounces) {
     const RayHit hit = scene.bvh.intersect(scene.triangles, ray, 0.0, 1e300, from);
     if (!hit) return Spectrum(0.0);
+    if (medium) weight *= transmittance(medium->extinction(), hit.t * glm::length(ray.dir));
     const Triangle& tri = scene.triangles[hit.triangle];
     const Material& mat = scene.materials[tri.material];
     const bool glass = mat.kind == MaterialKind::Glass;
@@ -46,18 +48,19 @@ Spectrum radiance(const Scene& scene, const FootprintIndex& footprints, Ray ray,
       const double cos_i = -glm::dot(d, facing);
       if (mat.thin_walled) {
         const double r = fresnel_thin_sheet(cos_i, mat.ior);
-        const Spectrum reflected = radiance(scene, footprints, {x, reflect(d, n)}, weight * r, bounces + 1, hit.triangle);
-        weight *= 1.0 - r;
-        ray = {x, d};
-        from = hit.triangle;
-        return reflected + radiance(scene, footprints, ray, weight, bounces + 1, from);
+        const Spectrum reflected =
+            radiance(scene, footprints, {x, reflect(d, n)}, weight * r, bounces + 1, hit.triangle, medium);
+        return reflected + radiance(scene, footprints, {x, d}, weight * (1.0 - r), bounces + 1, hit.triangle, medium);
       }
       const double n1 = hit.front ? 1.0 : mat.ior, n2 = hit.front ? mat.ior : 1.0;
       const double r = fresnel_dielectric(cos_i, n1, n2);
       const std::optional<Vec3> t = refract(d, facing, n1, n2);
-      const Spectrum reflected = radiance(scene, footprints, {x, reflect(d, n)}, weight * r, bounces + 1, hit.triangle);
+      const Spectrum reflected =
+          radiance(scene, footprints, {x, reflect(d, n)}, weight * r, bounces + 1, hit.triangle, medium);
       if (!t) return reflected;
-      return reflected + radiance(scene, footprints, {x, *t}, weight * (1.0 - r), bounces + 1, hit.triangle);
+      // Refraction through the front enters the solid, through the back leaves it.
+      const Material* beyond = hit.front && mat.attenuates() ? &mat : nullptr;
+      return reflected + radiance(scene, footprints, {x, *t}, weight * (1.0 - r), bounces + 1, hit.triangle, beyond);
     }
     Spectrum l = mat.emission;
     if (mat.kind == MaterialKind::Diffuse)
@@ -91,7 +94,7 @@ Film render_camera(const Scene& scene, const FootprintIndex& footprints,
       for (int sy = 0; sy < ny; ++sy)
         for (int sx = 0; sx < nx; ++sx) {
           const double x = i + (sx + 0.5) / nx, y = j + (sy + 0.5) / ny;
-          sum += radiance(scene, footprints, camera_ray(camera, width, height, x, y), Spectrum(1.0), 0, -1);
+          sum += radiance(scene, footprints, camera_ray(camera, width, height, x, y), Spectrum(1.0), 0, -1, nullptr);
         }
       film.at(i, j) = sum / double(nx * ny);
     }

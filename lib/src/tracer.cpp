@@ -183,6 +183,11 @@ class LightPass {
     if (child.near->side(apex) != Sign::Negative) return false;
     child.light = parent.light;
     child.band = parent.band;
+    // Refraction into a solid enters its medium, out of it returns to air;
+    // reflections and thin sheets keep the medium the light is in.
+    child.medium = parent.medium;
+    if (kind == BeamKind::Refracted && !scene_.materials[tri.material].thin_walled)
+      child.medium = parent_on_front ? tri.material : -1;
     child.axis = axis;
     child.intensity = intensity;
     // The child carries exactly what its parent booked for it: rescale for the
@@ -236,7 +241,7 @@ class LightPass {
     const double whole = fragment_flux > 0.0 ? sum(flux) / fragment_flux : 1.0;
     const Vec3 n = glm::normalize(tri.normal());
     const Vec3 facing = front ? n : -n;  // towards the side the light comes from
-    const bool thin = mat.thin_walled && !options_.solid_glass;
+    const bool thin = mat.thin_walled;
     const double ior = beam.band >= 0 ? mat.ior_at(options_.bands.wavelength[beam.band]) : mat.ior;
     const double n1 = thin || front ? 1.0 : ior, n2 = thin || !front ? 1.0 : ior;
     auto reflectance = [&](const Vec3& d) {
@@ -316,6 +321,115 @@ class LightPass {
     return ended;
   }
 
+  // Where a fragment's light goes by the material it lands on: absorbed on the
+  // back of a one-sided surface, reflected by a mirror, split by glass,
+  // deposited on a diffuse surface (as a piece of the beam's footprint on the
+  // triangle, indexed by `current`). Returns the flux that ended here.
+  double book_fragment(const Beam& beam, Fragment& frag, const Spectrum& flux, double scale, BeamResult& out,
+                       std::vector<Beam>& children, std::size_t& current) {
+    const Triangle& tri = scene_.triangles[frag.triangle];
+    const Material& mat = scene_.materials[tri.material];
+    if (!frag.front && !mat.double_sided && mat.kind != MaterialKind::Glass) {
+      out.ledger.absorbed += flux;  // the back of a one-sided surface
+      return sum(flux);
+    }
+    if (mat.kind == MaterialKind::Mirror) {
+      out.ledger.absorbed += flux * (Spectrum(1.0) - mat.base_color);
+      return sum(flux * (Spectrum(1.0) - mat.base_color)) +
+             reflect_piece(beam, frag.polygon, tri, frag.front, mat.base_color, flux, 1.0, out, children);
+    }
+    if (mat.kind == MaterialKind::Glass) {
+      if (!mat.dispersive() || beam.band >= 0)
+        return refract_piece(beam, frag.polygon, tri, frag.front, mat, 0, 0.0, scale, out, children);
+      // Dispersion: one beam per band from here on, each with its share of
+      // every channel (the shares sum to one, so the flux is unchanged).
+      double ended = 0.0;
+      for (std::size_t k = 0; k < options_.bands.size(); ++k) {
+        Beam banded = beam;
+        banded.band = int(k);
+        banded.intensity *= options_.bands.colour[k];
+        ended += refract_piece(banded, frag.polygon, tri, frag.front, mat, 0, 0.0, scale, out, children);
+      }
+      return ended;
+    }
+    out.ledger.deposited += flux;
+    if (current == out.footprints.size() || out.footprints[current].triangle != frag.triangle ||
+        out.footprints[current].front != frag.front) {
+      Footprint f;
+      f.triangle = frag.triangle;
+      f.light = beam.light;
+      f.beam = beam.id;
+      f.front = frag.front;
+      f.apex = beam.apex;
+      f.beam_section = beam.base();
+      f.intensity = beam.intensity;
+      f.axis = beam.axis;
+      if (beam.medium >= 0 && scene_.materials[beam.medium].attenuates()) {
+        f.medium_entry = beam.near;
+        f.extinction = scene_.materials[beam.medium].extinction();
+      }
+      current = out.footprints.size();
+      out.footprints.push_back(std::move(f));
+    }
+    out.footprints[current].bounds.extend(frag.polygon.bounds());
+    out.footprints[current].pieces.push_back(std::move(frag.polygon));
+    return sum(flux);
+  }
+
+  // A fragment reached through an attenuating medium (Beer-Lambert over the
+  // path from the beam's near plane, where it entered). On a diffuse surface
+  // the footprint applies the transmittance exactly at each point; the ledger
+  // and any child beams (which need one intensity) take it at the centroids of
+  // pieces small enough that it varies by no more than the tolerance over
+  // each. What the medium takes is booked as absorbed.
+  double book_in_medium(const Beam& beam, Fragment& frag, const Spectrum& flux, double scale, BeamResult& out,
+                        std::vector<Beam>& children, std::size_t& current) {
+    const Material& medium = scene_.materials[beam.medium];
+    const Spectrum k = medium.extinction();
+    std::vector<std::pair<ConvexPolygon, Spectrum>> pieces;
+    attenuated_pieces(beam, k, frag.polygon, 0, pieces);
+    const Triangle& tri = scene_.triangles[frag.triangle];
+    const Material& mat = scene_.materials[tri.material];
+    const bool deposits = mat.kind == MaterialKind::Diffuse && (frag.front || mat.double_sided);
+    Spectrum left(0.0), whole(0.0);
+    for (const auto& [piece, t] : pieces) {
+      const Spectrum f = flux_through(beam, piece) * scale;
+      whole += f;
+      left += f * t;
+    }
+    // The pieces' fluxes add up to the fragment's to rounding: book exactly it.
+    for (int c = 0; c < 3; ++c) left[c] = whole[c] > 0.0 ? left[c] * flux[c] / whole[c] : 0.0;
+    out.ledger.absorbed += flux - left;
+    double ended = sum(flux - left);
+    if (deposits) return ended + book_fragment(beam, frag, left, scale, out, children, current);
+    for (auto& [piece, t] : pieces) {
+      Beam tinted = beam;
+      tinted.intensity *= t;
+      Fragment part{frag.triangle, piece, frag.front};
+      ended += book_fragment(tinted, part, flux_through(tinted, piece) * scale, scale, out, children, current);
+    }
+    return ended;
+  }
+
+  // Cuts `poly` (up to max_fragment_subdivision times) until the transmittance
+  // along the beam's path inside its medium varies by no more than the
+  // tolerance over each piece; each piece comes with it at its centroid.
+  void attenuated_pieces(const Beam& beam, const Spectrum& extinction, const ConvexPolygon& poly, int depth,
+                         std::vector<std::pair<ConvexPolygon, Spectrum>>& out) const {
+    Spectrum lo(1.0), hi(0.0);
+    for (const Vec3& p : poly.v) {
+      const Spectrum t = transmittance(extinction, path_in_medium(beam.apex, *beam.near, p));
+      lo = glm::min(lo, t);
+      hi = glm::max(hi, t);
+    }
+    const Spectrum spread = hi - lo;
+    if (std::max({spread.x, spread.y, spread.z}) > options_.tolerance && depth < options_.max_fragment_subdivision) {
+      for (const ConvexPolygon& sub : subdivide(poly)) attenuated_pieces(beam, extinction, sub, depth + 1, out);
+      return;
+    }
+    out.emplace_back(poly, transmittance(extinction, path_in_medium(beam.apex, *beam.near, poly.centroid())));
+  }
+
   void split_and_book(const Beam& beam, const std::vector<int>& candidates, BeamResult& out,
                       std::vector<Beam>& reflected) {
     SplitResult split = split_beam(scene_.triangles, candidates, beam);
@@ -351,52 +465,11 @@ class LightPass {
     for (std::size_t fi = 0; fi < split.fragments.size(); ++fi) {
       Fragment& frag = split.fragments[fi];
       const Spectrum flux = fragment_flux[fi] * scale;
-      const Triangle& tri = scene_.triangles[frag.triangle];
-      const Material& mat = scene_.materials[tri.material];
-      if (!frag.front && !mat.double_sided && mat.kind != MaterialKind::Glass) {
-        out.ledger.absorbed += flux;  // the back of a one-sided surface
-        finished += sum(flux);
+      if (beam.medium < 0 || !beam.near || !scene_.materials[beam.medium].attenuates()) {
+        finished += book_fragment(beam, frag, flux, scale, out, reflected, current);
         continue;
       }
-      if (mat.kind == MaterialKind::Mirror) {
-        out.ledger.absorbed += flux * (Spectrum(1.0) - mat.base_color);
-        finished += sum(flux * (Spectrum(1.0) - mat.base_color));
-        finished += reflect_piece(beam, frag.polygon, tri, frag.front, mat.base_color, flux, 1.0, out, reflected);
-        continue;
-      }
-      if (mat.kind == MaterialKind::Glass) {
-        if (!mat.dispersive() || beam.band >= 0) {
-          finished += refract_piece(beam, frag.polygon, tri, frag.front, mat, 0, 0.0, scale, out, reflected);
-          continue;
-        }
-        // Dispersion: one beam per band from here on, each with its share of
-        // every channel (the shares sum to one, so the flux is unchanged).
-        for (std::size_t k = 0; k < options_.bands.size(); ++k) {
-          Beam banded = beam;
-          banded.band = int(k);
-          banded.intensity *= options_.bands.colour[k];
-          finished += refract_piece(banded, frag.polygon, tri, frag.front, mat, 0, 0.0, scale, out, reflected);
-        }
-        continue;
-      }
-      finished += sum(flux);
-      out.ledger.deposited += flux;
-      if (current == out.footprints.size() || out.footprints[current].triangle != frag.triangle ||
-          out.footprints[current].front != frag.front) {
-        Footprint f;
-        f.triangle = frag.triangle;
-        f.light = beam.light;
-        f.beam = beam.id;
-        f.front = frag.front;
-        f.apex = beam.apex;
-        f.beam_section = beam.base();
-        f.intensity = beam.intensity;
-        f.axis = beam.axis;
-        current = out.footprints.size();
-        out.footprints.push_back(std::move(f));
-      }
-      out.footprints[current].bounds.extend(frag.polygon.bounds());
-      out.footprints[current].pieces.push_back(std::move(frag.polygon));
+      finished += book_in_medium(beam, frag, flux, scale, out, reflected, current);
     }
     if (options_.progress && total_flux_ > 0.0) {
       const double done = done_.fetch_add(finished) + finished;

@@ -32,6 +32,9 @@ struct Beam {
   // The wavelength band (see Bands) once the beam has been dispersed; -1 while
   // it carries all bands together (its ior is then the material's own).
   int band = -1;
+  // The glass material whose volume the beam travels through (it entered
+  // across its near plane), or -1 in air.
+  int medium = -1;
   // Light per unit of the beam's measure (see beam_measure), per band, before
   // the light's own angular falloff: radiant intensity about a finite apex
   // (W/sr), irradiance across the rays for an apex at infinity (W/m^2). The

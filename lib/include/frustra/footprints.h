@@ -3,7 +3,8 @@
 // A footprint is one beam's visible part of one receiver triangle: convex
 // pieces with the beam's apex and intensity, so that the irradiance at any of
 // their points is E = I f(w) cos(theta) / r^2 exactly (E = E0 cos(theta) from
-// an apex at infinity), with no light map and no
+// an apex at infinity; times the Beer-Lambert transmittance of the path from
+// where the beam entered a medium), with no light map and no
 // resolution. The index answers "what irradiance reaches this point of this
 // triangle" for the camera pass.
 #pragma once
@@ -31,6 +32,10 @@ struct Footprint {
   ConvexPolygon beam_section;         // the beam's corners, for the half-open rule
   Spectrum intensity{0.0};            // W/sr (W/m^2 at infinity) before the falloff
   std::optional<Vec3> axis;           // the spot falloff's axis in the beam's frame
+  // Inside an attenuating medium: where the beam entered it, and the medium's
+  // extinction, so that Beer-Lambert is applied exactly at each point.
+  std::optional<PointPlane> medium_entry;
+  Spectrum extinction{0.0};
   std::vector<ConvexPolygon> pieces;  // convex, on the triangle, inside positive
   Bounds3 bounds;
 };

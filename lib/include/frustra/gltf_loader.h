@@ -18,6 +18,10 @@ enum class LightUnits {
 
 struct LoadOptions {
   LightUnits light_units = LightUnits::Photometric;
+  // Every glass material is a refracting solid, even without
+  // KHR_materials_volume (which glTF reads as a thin sheet). Applied here so
+  // that the light pass and the camera pass see the same glass.
+  bool solid_glass = false;
 };
 
 // Coordinates beyond this magnitude (metres) are refused: they leave too few

@@ -4,10 +4,19 @@
 
 #include "frustra/math.h"
 #include "frustra/polygon.h"
+#include "frustra/spectrum.h"
 
 #include <optional>
 
 namespace frustra {
+
+// Length of the path inside a medium, from the plane `entry` (where a beam
+// from `apex` entered it) to the point x, along the beam's ray through x.
+double path_in_medium(const Apex& apex, const PointPlane& entry, const Vec3& x);
+
+// Beer-Lambert: the fraction of light left after `length` in a medium with
+// extinction coefficients `extinction` (1/m per channel).
+Spectrum transmittance(const Spectrum& extinction, double length);
 
 // Unpolarised Fresnel reflectance of a smooth dielectric interface for light
 // arriving with cosine cos_i (> 0) to the normal, from index n1 into index n2.

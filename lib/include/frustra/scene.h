@@ -11,6 +11,8 @@
 #include <memory>
 #include <optional>
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -28,6 +30,21 @@ struct Material {
   bool double_sided = false;
   bool thin_walled = true;  // glass without KHR_materials_volume
 
+  // KHR_materials_volume attenuation inside a solid: per channel, the fraction
+  // of light left after a path of length d is attenuation_color^(d / distance).
+  Spectrum attenuation_color{1.0};
+  double attenuation_distance = std::numeric_limits<double>::infinity();
+
+  bool attenuates() const {
+    return std::isfinite(attenuation_distance) && attenuation_color != Spectrum(1.0);
+  }
+  // Extinction coefficients, 1/m (infinite for a channel of colour 0).
+  Spectrum extinction() const {
+    if (!attenuates()) return Spectrum(0.0);
+    Spectrum k;
+    for (int c = 0; c < 3; ++c) k[c] = -std::log(attenuation_color[c]) / attenuation_distance;
+    return k;
+  }
   bool dispersive() const { return dispersion > 0.0; }
   // The ior at wavelength lambda (nm), by KHR_materials_dispersion's formula:
   // n = max(n_d + (n_d - 1) / V (523655 / lambda^2 - 1.5168), 1), V = 20 / D.

@@ -31,8 +31,6 @@ struct TraceOptions {
   // more than this.
   double tolerance = 1e-3;
   int max_fragment_subdivision = 1;
-  // Treat thin-walled glass (no KHR_materials_volume) as solid.
-  bool solid_glass = false;
   // The wavelength bands a beam is split into where it meets dispersive glass.
   Bands bands = Bands::rgb();
   // A beam with more candidate triangles than this is quartered (up to
