@@ -4,7 +4,7 @@
 Run from anywhere: python3 data/make_scenes.py. The files are committed; this
 script is their source, kept so that each can be regenerated or varied.
 """
-import base64, json, math, os, struct
+import base64, json, math, os, struct, zlib
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
@@ -180,6 +180,43 @@ def glb():
         f.write(struct.pack("<4sII", b"glTF", 2, 12 + len(body)) + body)
 
 
+def png(rows):
+    """An 8-bit RGB PNG from rows of (r, g, b) texels, top row first."""
+    raw = b"".join(b"\0" + bytes(c for px in row for c in px) for row in rows)
+    def chunk(kind, data):
+        return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
+    head = struct.pack(">IIBBBBB", len(rows[0]), len(rows), 8, 2, 0, 0, 0)
+    return b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", head) + chunk(b"IDAT", zlib.compress(raw)) + chunk(b"IEND", b"")
+
+
+# The checker texture of loader/checker.gltf and the pool scene: 2 x 2 texels.
+CHECKER = [[(255, 255, 255), (64, 128, 192)], [(64, 128, 192), (255, 255, 255)]]
+
+
+def checker():
+    # A 4 m floor whose uv runs 0..4 (8 x 8 checks of 0.5 m, NEAREST, REPEAT)
+    # under a radiometric directional light of 2 W/m^2 straight down, and a
+    # camera straight down from 6 m.
+    b = Buffer()
+    pos = b.positions([(-2, 0, -2), (-2, 0, 2), (2, 0, 2), (2, 0, -2)])
+    uv = b.add("2f", [(0, 0), (0, 4), (4, 4), (4, 0)], 5126, "VEC2")
+    idx = b.indices([0, 1, 2, 0, 2, 3])
+    meshes = [{"name": "floor", "primitives": [{"attributes": {"POSITION": pos, "TEXCOORD_0": uv},
+                                                "indices": idx, "material": 0}]}]
+    mats = [{"name": "checker", "pbrMetallicRoughness": {"baseColorFactor": [0.9, 0.9, 0.9, 1],
+             "metallicFactor": 0, "baseColorTexture": {"index": 0}}}]
+    extra = {"textures": [{"name": "checks", "source": 0, "sampler": 0}],
+             "samplers": [{"magFilter": 9728, "minFilter": 9728, "wrapS": 10497, "wrapT": 10497}],
+             "images": [{"uri": "data:image/png;base64," + base64.b64encode(png(CHECKER)).decode()}]}
+    nodes = [{"name": "floor", "mesh": 0},
+             {"name": "sun", "rotation": [-math.sqrt(0.5), 0, 0, math.sqrt(0.5)],
+              "extensions": {"KHR_lights_punctual": {"light": 0}}},
+             {"name": "cam", "camera": 0, "translation": [0, 6, 0], "rotation": [-math.sqrt(0.5), 0, 0, math.sqrt(0.5)]}]
+    lights = [{"name": "sun", "type": "directional", "color": [1, 1, 1], "intensity": 2.0}]
+    cams = [{"type": "perspective", "name": "cam", "perspective": {"yfov": 0.6, "aspectRatio": 1.0, "znear": 0.01}}]
+    write("loader/checker.gltf", gltf(meshes, nodes, b.buffers(), b.accessors, b.views, lights, cams, mats, extra))
+
+
 def box(center, size, yaw=0.0):
     """The 12 outward-facing triangles of a box rotated by `yaw` about +y."""
     cx, cy, cz = center
@@ -290,3 +327,4 @@ if __name__ == "__main__":
     blender_like()
     materials()
     glb()
+    checker()

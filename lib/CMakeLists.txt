@@ -16,6 +16,7 @@ add_library(frustra SHARED
   src/lights.cpp
   src/optics.cpp
   src/spectrum.cpp
+  src/texture.cpp
   src/splitter.cpp
   src/ledger.cpp
   src/footprints.cpp

@@ -4,6 +4,7 @@
 #include "frustra/gltf_loader.h"
 
 #include "frustra/errors.h"
+#include "frustra/image_io.h"
 #include "frustra/predicates.h"
 
 #include <tiny_gltf.h>
@@ -42,9 +43,17 @@ const std::set<std::string> kMaterialExtensions = {
 // perfectly smooth specular surfaces (shared/SCENES.md).
 constexpr double kSmoothRoughness = 0.01;
 
+// Images are decoded as the file is parsed (tinygltf hands over the bytes);
+// one that cannot be decoded fails the load only if a material uses it.
+struct DecodedImages {
+  std::map<int, Rgba8Image> images;
+  std::map<int, std::string> errors;
+};
+
 class Loader {
  public:
-  Loader(const std::string& name, const LoadOptions& options) : name_(name), options_(options) {}
+  Loader(const std::string& name, const LoadOptions& options, const DecodedImages& images)
+      : name_(name), options_(options), images_(images) {}
 
   Scene load(const tinygltf::Model& model);
 
@@ -60,6 +69,7 @@ class Loader {
                                     std::size_t& count, bool integral_only = false) const;
   void check_extensions();
   void load_materials();
+  int texture(int index, const std::string& element);
   void load_lights();
   void visit(int node, const Mat4& parent, std::vector<int>& path);
   void load_mesh(int mesh, const Mat4& world, int node);
@@ -70,11 +80,38 @@ class Loader {
   const tinygltf::Model* m_ = nullptr;
   std::string name_;
   LoadOptions options_;
+  const DecodedImages& images_;
   Scene scene_;
   std::set<std::string> warned_;
   std::vector<Light> light_defs_;
   int default_material_ = -1;
+  std::map<int, int> textures_;  // glTF texture -> Scene::textures
+  std::map<int, int> texcoord_;  // textured material -> the TEXCOORD set its texture uses
 };
+
+bool decode_gltf_image(tinygltf::Image* image, const int index, std::string*, std::string*, int, int,
+                       const unsigned char* bytes, int size, void* user) {
+  auto* decoded = static_cast<DecodedImages*>(user);
+  std::string error;
+  Rgba8Image out;
+  if (size > 0 && decode_image(bytes, std::size_t(size), out, error)) {
+    decoded->images[index] = std::move(out);
+  } else {
+    decoded->errors[index] = error.empty() ? "no image data" : error;
+  }
+  image->width = image->height = 0;  // the pixels live in DecodedImages
+  return true;
+}
+
+Wrap wrap_mode(int gl, const std::string& field, const std::function<void(const std::string&)>& fail) {
+  switch (gl) {
+    case TINYGLTF_TEXTURE_WRAP_REPEAT: return Wrap::Repeat;
+    case TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE: return Wrap::ClampToEdge;
+    case TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT: return Wrap::MirroredRepeat;
+    default: fail(field + " " + std::to_string(gl) + " is not a glTF wrap mode");
+  }
+  return Wrap::Repeat;
+}
 
 std::string at(const char* array, std::size_t i) {
   return std::string(array) + "[" + std::to_string(i) + "]";
@@ -247,6 +284,51 @@ void Loader::check_extensions() {
     if (!kSupportedExtensions.count(e)) warn("extension '" + e + "' is not supported and is ignored");
 }
 
+// Scene::textures index of glTF texture `index` (decoded, sRGB to linear, once).
+int Loader::texture(int index, const std::string& element) {
+  if (auto it = textures_.find(index); it != textures_.end()) return it->second;
+  if (index < 0 || std::size_t(index) >= m_->textures.size())
+    fail(element, "texture " + std::to_string(index) + " does not exist (" + std::to_string(m_->textures.size()) +
+                      " textures)");
+  const tinygltf::Texture& src = m_->textures[index];
+  const std::string tex = at("textures", index);
+  if (src.source < 0 || std::size_t(src.source) >= m_->images.size())
+    fail(tex, "has no image (source " + std::to_string(src.source) + ", " + std::to_string(m_->images.size()) +
+                  " images)");
+  const std::string img = at("images", src.source);
+  const std::string& uri = m_->images[src.source].uri;
+  const std::string label = img + (uri.empty() || uri.rfind("data:", 0) == 0 ? "" : " ('" + uri + "')");
+  if (auto err = images_.errors.find(src.source); err != images_.errors.end())
+    fail(label, "cannot decode the image: " + err->second);
+  auto decoded = images_.images.find(src.source);
+  if (decoded == images_.images.end()) fail(label, "image data missing");
+  Texture t;
+  t.name = src.name.empty() ? tex : src.name;
+  t.width = decoded->second.width;
+  t.height = decoded->second.height;
+  // 8-bit codes decode through a table: 256 values, exact and fast.
+  std::array<double, 256> linear;
+  for (int c = 0; c < 256; ++c) linear[c] = srgb_to_linear(c / 255.0);
+  const std::vector<unsigned char>& px = decoded->second.rgba;
+  t.texels.resize(std::size_t(t.width) * t.height);
+  for (std::size_t i = 0; i < t.texels.size(); ++i)
+    t.texels[i] = {linear[px[4 * i]], linear[px[4 * i + 1]], linear[px[4 * i + 2]]};
+  if (src.sampler >= 0) {
+    if (std::size_t(src.sampler) >= m_->samplers.size())
+      fail(tex, "sampler " + std::to_string(src.sampler) + " does not exist");
+    const tinygltf::Sampler& s = m_->samplers[src.sampler];
+    const std::string sam = at("samplers", src.sampler);
+    auto bad = [&](const std::string& what) { fail(sam, what); };
+    t.wrap_s = wrap_mode(s.wrapS, "wrapS", bad);
+    t.wrap_t = wrap_mode(s.wrapT, "wrapT", bad);
+    t.nearest = s.magFilter == TINYGLTF_TEXTURE_FILTER_NEAREST;
+  }
+  const int id = int(scene_.textures.size());
+  scene_.textures.push_back(std::move(t));
+  textures_[index] = id;
+  return id;
+}
+
 void Loader::load_materials() {
   for (std::size_t i = 0; i < m_->materials.size(); ++i) {
     const tinygltf::Material& src = m_->materials[i];
@@ -315,8 +397,16 @@ void Loader::load_materials() {
       warn(element + " ('" + mat.name + "'): rough or partial metal/glass (roughness " +
            std::to_string(roughness) + ") is rendered as diffuse");
     }
-    if (pbr.baseColorTexture.index >= 0)
-      warn(element + " ('" + mat.name + "'): baseColorTexture is not used yet; baseColorFactor alone is the albedo");
+    if (pbr.baseColorTexture.index >= 0) {
+      if (mat.kind == MaterialKind::Diffuse) {
+        mat.base_color_texture = texture(pbr.baseColorTexture.index, element + ".baseColorTexture");
+        texcoord_[scene_.materials.size()] = pbr.baseColorTexture.texCoord;
+      } else {
+        warn(element + " ('" + mat.name + "'): baseColorTexture is used on diffuse surfaces only; "
+             "this mirror or glass uses baseColorFactor");
+      }
+    }
+
     scene_.materials.push_back(mat);
   }
 }
@@ -510,6 +600,19 @@ void Loader::load_mesh(int mesh, const Mat4& world, int node) {
       }
       material = default_material_;
     }
+    // Texture coordinates, where the material's texture needs them.
+    std::vector<double> uvs;
+    if (auto tc = texcoord_.find(material); tc != texcoord_.end()) {
+      const std::string set = "TEXCOORD_" + std::to_string(tc->second);
+      auto uit = prim.attributes.find(set);
+      if (uit == prim.attributes.end())
+        fail(element, "its material's baseColorTexture uses " + set + ", which the primitive does not have");
+      std::size_t nuv;
+      uvs = read_accessor(uit->second, element + "." + set, comps, nuv);
+      if (comps != 2 || nuv != nverts) fail(element + "." + set, "must be VEC2 with one per vertex");
+      for (double u : uvs)
+        if (!std::isfinite(u)) fail(element + "." + set, "has a NaN or infinite coordinate");
+    }
     // Vertex normals are ignored: warn once per mesh when they disagree with the faces.
     std::vector<double> normals;
     auto nit = prim.attributes.find("NORMAL");
@@ -521,7 +624,12 @@ void Loader::load_mesh(int mesh, const Mat4& world, int node) {
     for (const auto& t : tris) {
       Triangle tri;
       for (int k = 0; k < 3; ++k) tri.v[k] = verts[t[k]];
-      if (flip) std::swap(tri.v[1], tri.v[2]);
+      if (!uvs.empty())
+        for (int k = 0; k < 3; ++k) tri.uv[k] = {uvs[2 * t[k]], uvs[2 * t[k] + 1]};
+      if (flip) {
+        std::swap(tri.v[1], tri.v[2]);
+        std::swap(tri.uv[1], tri.uv[2]);
+      }
       tri.material = material;
       tri.mesh = mesh;
       tri.primitive = int(pi);
@@ -591,19 +699,13 @@ std::string read_file(const std::string& path) {
   return os.str();
 }
 
-// tinygltf would otherwise decode every image; textures are not used yet, so
-// they are left undecoded (and a broken image cannot fail the load).
-bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, int,
-                const unsigned char*, int, void*) {
-  return true;
-}
-
 }  // namespace
 
 Scene load_gltf_from_memory(const std::string& bytes, const std::string& name,
                             const std::string& base_dir, const LoadOptions& options) {
   tinygltf::TinyGLTF parser;
-  parser.SetImageLoader(skip_image, nullptr);
+  DecodedImages images;
+  parser.SetImageLoader(decode_gltf_image, &images);
   tinygltf::Model model;
   std::string err, warn;
   bool ok;
@@ -619,7 +721,7 @@ Scene load_gltf_from_memory(const std::string& bytes, const std::string& name,
     while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
     throw SceneError(name + ": not a valid glTF file: " + (err.empty() ? "parse error" : err));
   }
-  Loader loader(name, options);
+  Loader loader(name, options, images);
   return loader.load(model);
 }
 

@@ -18,6 +18,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <unistd.h>
 
 namespace frustra {
@@ -121,6 +122,24 @@ std::vector<unsigned char> read_png_gray(const std::string& path, int& width, in
   std::vector<unsigned char> out(data, data + std::size_t(width) * height);
   stbi_image_free(data);
   return out;
+}
+
+bool decode_image(const unsigned char* bytes, std::size_t size, Rgba8Image& out, std::string& error) {
+  if (size > std::size_t(std::numeric_limits<int>::max())) {
+    error = "image too large";
+    return false;
+  }
+  int w = 0, h = 0, channels = 0;
+  unsigned char* data = stbi_load_from_memory(bytes, int(size), &w, &h, &channels, 4);
+  if (!data) {
+    error = stbi_failure_reason();
+    return false;
+  }
+  out.width = w;
+  out.height = h;
+  out.rgba.assign(data, data + std::size_t(w) * h * 4);
+  stbi_image_free(data);
+  return true;
 }
 
 void write_text_file(const std::string& path, const std::string& text) {

@@ -64,7 +64,7 @@ Spectrum radiance(const Scene& scene, const FootprintIndex& footprints, Ray ray,
     }
     Spectrum l = mat.emission;
     if (mat.kind == MaterialKind::Diffuse)
-      l += mat.base_color / kPi * footprints.irradiance(scene, hit.triangle, x, hit.front);
+      l += scene.albedo(hit.triangle, x) / kPi * footprints.irradiance(scene, hit.triangle, x, hit.front);
     return weight * l;
   }
   return Spectrum(0.0);

@@ -43,6 +43,19 @@ Spectrum Light::flux() const {
 
 void Scene::finalise() { bvh.build(triangles); }
 
+Spectrum Scene::albedo(int tri, const Vec3& x) const {
+  const Triangle& t = triangles[tri];
+  const Material& m = materials[t.material];
+  if (m.base_color_texture < 0) return m.base_color;
+  // Barycentric coordinates of x (on the triangle's plane) by sub-areas.
+  const Vec3 n = t.normal();
+  const double nn = glm::dot(n, n);
+  const double b1 = glm::dot(glm::cross(x - t.v[0], t.v[2] - t.v[0]), n) / nn;
+  const double b2 = glm::dot(glm::cross(t.v[1] - t.v[0], x - t.v[0]), n) / nn;
+  const glm::dvec2 uv = t.uv[0] * (1.0 - b1 - b2) + t.uv[1] * b1 + t.uv[2] * b2;
+  return m.base_color * textures[m.base_color_texture].sample(uv);
+}
+
 const Camera& Scene::camera(const std::string& name) const {
   if (cameras.empty()) throw SceneError(source + ": the scene has no perspective camera to render from");
   if (name.empty()) return cameras.front();

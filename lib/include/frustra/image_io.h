@@ -23,4 +23,13 @@ std::vector<unsigned char> read_png_gray(const std::string& path, int& width, in
 // Writes text atomically, as the images are.
 void write_text_file(const std::string& path, const std::string& text);
 
+// Decodes an image file held in memory (PNG, JPEG and the other formats stb
+// reads) to 8-bit RGBA, rows top first. False, with the reason in `error`,
+// when it cannot.
+struct Rgba8Image {
+  int width = 0, height = 0;
+  std::vector<unsigned char> rgba;
+};
+bool decode_image(const unsigned char* bytes, std::size_t size, Rgba8Image& out, std::string& error);
+
 }  // namespace frustra

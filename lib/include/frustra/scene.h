@@ -6,6 +6,7 @@
 #include "frustra/bvh.h"
 #include "frustra/math.h"
 #include "frustra/spectrum.h"
+#include "frustra/texture.h"
 #include "frustra/triangle.h"
 
 #include <memory>
@@ -24,6 +25,7 @@ struct Material {
   std::string name;
   MaterialKind kind = MaterialKind::Diffuse;
   Spectrum base_color{1.0};  // albedo (diffuse) or reflectance (mirror)
+  int base_color_texture = -1;  // index into Scene::textures; albedo = base_color * texel
   Spectrum emission{0.0};    // emitted radiance seen by the camera, W/(m^2 sr)
   double ior = 1.5;         // at the d line (587.6 nm) when dispersive
   double dispersion = 0.0;  // KHR_materials_dispersion: 20 / Abbe number; 0 = none
@@ -91,6 +93,7 @@ struct Scene {
   std::vector<Material> materials;
   std::vector<Light> lights;
   std::vector<Camera> cameras;
+  std::vector<Texture> textures;
   std::size_t degenerate_triangles = 0;  // zero-area triangles left out
   std::vector<std::string> warnings;     // what was ignored or assumed while loading
   Bvh bvh;
@@ -98,6 +101,8 @@ struct Scene {
   // Builds the acceleration structure; call once the triangles are final.
   void finalise();
   Bounds3 bounds() const { return bvh.bounds(); }
+  // The albedo of triangle `tri` at its point x: base colour times texture.
+  Spectrum albedo(int tri, const Vec3& x) const;
   // The camera whose name or node name is `name`, or the first one; throws
   // SceneError when there is none.
   const Camera& camera(const std::string& name = {}) const;

@@ -1,0 +1,36 @@
+// Image textures on diffuse receivers (glTF's baseColorTexture): texels are
+// sRGB-encoded in the file and decoded to linear here, once; sampling follows
+// the glTF sampler's wrap modes and magnification filter.
+#pragma once
+
+#include "frustra/spectrum.h"
+
+#include <glm/vec2.hpp>
+
+#include <string>
+#include <vector>
+
+namespace frustra {
+
+using Vec2 = glm::dvec2;
+
+enum class Wrap { Repeat, ClampToEdge, MirroredRepeat };
+
+struct Texture {
+  std::string name;
+  int width = 0, height = 0;
+  std::vector<Spectrum> texels;  // linear, row 0 at the top (v = 0)
+  Wrap wrap_s = Wrap::Repeat, wrap_t = Wrap::Repeat;
+  // glTF's magFilter: NEAREST picks the texel under uv, otherwise bilinear.
+  // There are no mipmaps: the camera pass's samples per pixel do the
+  // minification (a box filter over the pixel, like everything it renders).
+  bool nearest = false;
+
+  // The linear colour at uv (u to the right, v down, [0, 1] across the image).
+  Spectrum sample(const Vec2& uv) const;
+};
+
+// sRGB transfer function, decoding (8-bit code / 255 to linear).
+double srgb_to_linear(double encoded);
+
+}  // namespace frustra
