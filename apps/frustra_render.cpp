@@ -58,9 +58,13 @@ int main(int argc, char** argv) {
   cli.add_option("--min-flux", trace.min_flux, "fraction of its light's flux below which a beam is culled")
       ->check(CLI::Range(0.0, 1.0))->capture_default_str();
   cli.add_option("--tolerance", trace.tolerance,
-                 "refraction: largest angular error (radians) of a refracted beam's fitted apex, "
-                 "and largest Fresnel spread over it, before its fragment is subdivided")
+                 "refraction: largest angle (radians) by which a refracted beam's corner rays may miss "
+                 "its fitted apex, and largest spread of its Fresnel factor or medium transmittance, "
+                 "before its fragment is subdivided")
       ->check(CLI::PositiveNumber)->capture_default_str();
+  cli.add_option("--max-fragment-subdivision", trace.max_fragment_subdivision,
+                 "levels a glass fragment may be subdivided to meet --tolerance (each level quarters it)")
+      ->check(CLI::Range(0, 12))->capture_default_str();
   std::string glass = "auto";
   cli.add_option("--glass", glass, "auto: glass without KHR_materials_volume is a thin sheet; "
                                    "solid: every glass material is a solid")

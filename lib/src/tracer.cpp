@@ -145,9 +145,9 @@ class LightPass {
   // Whether a child carrying `kept` may be traced; if not it ends here, booked
   // as culled (below the flux threshold) or truncated (beyond the depth cap).
   // `whole` is the fraction of its fragment's flux that the child's piece
-  // holds: a fragment cut up for accuracy is judged as the one beam it is.
+  // holds: with the parent's share, the child is judged as the uncut beam.
   bool admit(const Beam& parent, const Spectrum& kept, double whole, BeamResult& out) const {
-    if (sum(kept) <= 0.0 || sum(kept) < whole * options_.min_flux * light_flux_[parent.light]) {
+    if (sum(kept) <= 0.0 || sum(kept) < parent.share * whole * options_.min_flux * light_flux_[parent.light]) {
       out.ledger.culled += kept;
       ++out.stats.culled;
       return false;
@@ -167,7 +167,8 @@ class LightPass {
   // section is degenerate as seen from the new apex.
   bool spawn(const Beam& parent, const Apex& apex, ConvexPolygon section, const Triangle& tri,
              bool parent_on_front, BeamKind kind, const Spectrum& intensity,
-             const std::optional<Vec3>& axis, const Spectrum& kept, std::vector<Beam>& children) const {
+             const std::optional<Vec3>& axis, const Spectrum& kept, double whole,
+             std::vector<Beam>& children) const {
     // Seen from a mirror image the section's orientation reverses.
     if (kind == BeamKind::Reflected) std::reverse(section.v.begin(), section.v.end());
     clean_section(section, apex);
@@ -183,6 +184,7 @@ class LightPass {
     if (child.near->side(apex) != Sign::Negative) return false;
     child.light = parent.light;
     child.band = parent.band;
+    child.share = parent.share * whole;
     // Refraction into a solid enters its medium, out of it returns to air;
     // reflections and thin sheets keep the medium the light is in.
     child.medium = parent.medium;
@@ -216,7 +218,7 @@ class LightPass {
     // The mirror image of the apex; of an apex at infinity, the reflected direction.
     const Apex image = beam.apex.at_infinity ? Apex::infinite(frustra::reflect(beam.apex.p, glm::normalize(n)))
                                              : Apex(reflect_point(beam.apex.p, tri.v[0], n));
-    if (!spawn(beam, image, piece, tri, front, BeamKind::Reflected, beam.intensity * factor, axis, kept,
+    if (!spawn(beam, image, piece, tri, front, BeamKind::Reflected, beam.intensity * factor, axis, kept, whole,
                children)) {
       out.ledger.culled += kept;  // degenerate as seen from the image: nothing to carry
       ++out.stats.culled;
@@ -286,9 +288,7 @@ class LightPass {
       apex = fit_virtual_apex(piece.v, dirs, error);
       if (!std::isfinite(apex.x + apex.y + apex.z)) error = kPi;
     }
-    // The apex misfit relative to the piece's angular size, as the new apex sees it.
-    const double width = std::sqrt(std::max(solid_angle(piece, apex), 1e-300));
-    if ((error > options_.tolerance * width || r_max - r_min > options_.tolerance) && may_subdivide)
+    if ((error > options_.tolerance || r_max - r_min > options_.tolerance) && may_subdivide)
       return split_on();
     if (!std::isfinite(apex.x + apex.y + apex.z) || any_tir) {
       // At the subdivision cap with a fit that failed: the centroid's refracted
@@ -311,7 +311,7 @@ class LightPass {
     // Uniform over the child by construction: its flux over its measure.
     const double measure = beam_measure(piece, apex);
     if (!(measure > 0.0) || !spawn(beam, apex, piece, tri, front, BeamKind::Refracted, kept / measure,
-                                   std::nullopt, kept, children)) {
+                                   std::nullopt, kept, whole, children)) {
       out.ledger.culled += kept;
       ++out.stats.culled;
       return ended + sum(kept);
@@ -348,6 +348,7 @@ class LightPass {
         Beam banded = beam;
         banded.band = int(k);
         banded.intensity *= options_.bands.colour[k];
+        banded.share *= std::max(sum(options_.bands.colour[k]) / 3.0, 1e-300);
         ended += refract_piece(banded, frag.polygon, tri, frag.front, mat, 0, 0.0, scale, out, children);
       }
       return ended;
@@ -405,6 +406,7 @@ class LightPass {
     for (auto& [piece, t] : pieces) {
       Beam tinted = beam;
       tinted.intensity *= t;
+      tinted.share *= std::max(sum(flux_through(beam, piece)) * scale / std::max(sum(flux), 1e-300), 1e-300);
       Fragment part{frag.triangle, piece, frag.front};
       ended += book_fragment(tinted, part, flux_through(tinted, piece) * scale, scale, out, children, current);
     }

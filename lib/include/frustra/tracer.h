@@ -19,16 +19,19 @@ namespace frustra {
 struct TraceOptions {
   // A beam whose flux falls below this fraction of its light's flux is culled
   // (booked as culled in the ledger). It is what ends the beam tree in glass,
-  // where every interface cuts a beam into fragments; the parts a fragment is
-  // cut into for accuracy are judged together, as the one beam they stand for.
+  // where every interface cuts a beam into fragments. Beams cut up for
+  // accuracy or to bound work are judged as the uncut beam (see Beam::share).
   double min_flux = 1e-7;
   // Beams of a greater generation (bounces) than this are not traced (booked
   // as truncated): mirror loops end here.
   int max_depth = 64;
   // Refraction: a glass fragment is subdivided (up to max_fragment_subdivision
   // times) while its refracted corner rays miss their fitted apex by more than
-  // this fraction of its angular size, or its Fresnel factor varies over it by
-  // more than this.
+  // this angle (radians: a relative error of position, 1 mm at 1 m), or its
+  // Fresnel factor, or a medium's transmittance, varies over it by more than
+  // this. The misfit is measured in absolute terms because a refracted pencil
+  // is astigmatic: its misfit relative to its own width does not shrink as it
+  // is cut, while the absolute misfit does.
   double tolerance = 1e-3;
   int max_fragment_subdivision = 1;
   // The wavelength bands a beam is split into where it meets dispersive glass.
