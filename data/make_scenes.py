@@ -319,6 +319,136 @@ def default_scene():
                 "perspective": {"yfov": 0.75, "aspectRatio": 1.5, "znear": 0.05}}]
     write("scenes/default.gltf", gltf(meshes, nodes, b.buffers(), b.accessors, b.views, lights, cameras, mats))
 
+# --- Showcase scenes -------------------------------------------------------
+
+def diffuse(name, rgb, texture=None, double_sided=False):
+    m = {"name": name, "pbrMetallicRoughness": {"baseColorFactor": list(rgb) + [1], "metallicFactor": 0}}
+    if texture is not None:
+        m["pbrMetallicRoughness"]["baseColorTexture"] = {"index": texture}
+    if double_sided:
+        m["doubleSided"] = True
+    return m
+
+
+def glass(name, ior, dispersion=0.0, attenuation=None):
+    ext = {"KHR_materials_transmission": {"transmissionFactor": 1}, "KHR_materials_ior": {"ior": ior},
+           "KHR_materials_volume": {"thicknessFactor": 0.1}}
+    if attenuation is not None:
+        colour, distance = attenuation
+        ext["KHR_materials_volume"].update({"attenuationColor": list(colour), "attenuationDistance": distance})
+    if dispersion:
+        ext["KHR_materials_dispersion"] = {"dispersion": dispersion}
+    return {"name": name, "pbrMetallicRoughness": {"baseColorFactor": [1, 1, 1, 1], "metallicFactor": 0,
+                                                     "roughnessFactor": 0}, "extensions": ext}
+
+
+def mirror(name, reflectance):
+    return {"name": name, "pbrMetallicRoughness": {"baseColorFactor": [reflectance] * 3 + [1], "metallicFactor": 1,
+                                                     "roughnessFactor": 0}}
+
+
+def outward(tris, centre):
+    """The triangles wound so that their normals point away from `centre`."""
+    out = []
+    for a, b, c in tris:
+        n = cross(sub(b, a), sub(c, a))
+        out.append((a, b, c) if sum(x * y for x, y in zip(n, sub(a, centre))) > 0 else (a, c, b))
+    return out
+
+
+def sub(a, b):
+    return tuple(x - y for x, y in zip(a, b))
+
+
+def cross(a, b):
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def normalise(v):
+    l = math.sqrt(sum(x * x for x in v))
+    return tuple(x / l for x in v)
+
+
+def direction_quaternion(d):
+    """Rotation (x, y, z, w) turning -Z onto unit direction d."""
+    d = normalise(d)
+    a = (0.0, 0.0, -1.0)
+    axis = (a[1] * d[2] - a[2] * d[1], a[2] * d[0] - a[0] * d[2], a[0] * d[1] - a[1] * d[0])
+    c = sum(x * y for x, y in zip(a, d))
+    w = math.sqrt(max(0.0, (1 + c) / 2))
+    if w < 1e-9:
+        return [0.0, 1.0, 0.0, 0.0]
+    return [x / (2 * w) for x in axis] + [w]
+
+
+def showcase(path, objects, mats, lights, light_nodes, eye, target, yfov, extra=None, extensions=()):
+    """objects: (name, triangles, material[, uvs per triangle])."""
+    b = Buffer()
+    meshes, nodes = [], []
+    for obj in objects:
+        name, tris, mat = obj[:3]
+        attrs = {"POSITION": b.positions([p for t in tris for p in t])}
+        if len(obj) > 3:
+            attrs["TEXCOORD_0"] = b.add("2f", [uv for t in obj[3] for uv in t], 5126, "VEC2")
+        meshes.append({"name": name, "primitives": [{"attributes": attrs, "material": mat}]})
+        nodes.append({"name": name, "mesh": len(meshes) - 1})
+    nodes += light_nodes
+    nodes.append({"name": "camera", "camera": 0, "translation": list(eye), "rotation": look_at_quaternion(eye, target)})
+    cameras = [{"name": "camera", "type": "perspective", "perspective": {"yfov": yfov, "aspectRatio": 1.5, "znear": 0.05}}]
+    g = gltf(meshes, nodes, b.buffers(), b.accessors, b.views, lights, cameras, mats, extra)
+    g["extensionsUsed"] += list(extensions)
+    write(path, g)
+
+
+def prism_spectrum():
+    # White sunlight through a slit onto a dispersive flint-like prism (ior 1.6,
+    # Abbe number 20) at minimum deviation: a spectrum on the wall.
+    s = 0.3
+    h0, h1 = 0.35, 0.85
+    A, B, C = (0.0, -s / math.sqrt(3)), (s / 2, s / (2 * math.sqrt(3))), (-s / 2, s / (2 * math.sqrt(3)))
+    def P(q, y):
+        return (q[0], y, q[1])
+    prism = quad(P(C, h0), P(A, h0), P(A, h1), P(C, h1)) + quad(P(A, h0), P(B, h0), P(B, h1), P(A, h1)) + \
+        quad(P(B, h0), P(C, h0), P(C, h1), P(B, h1)) + [(P(A, h1), P(B, h1), P(C, h1)), (P(A, h0), P(C, h0), P(B, h0))]
+    prism = outward(prism, (0.0, (h0 + h1) / 2, 0.0))
+    # Minimum deviation for n = 1.6 in the horizontal plane, tilted a little down.
+    i = math.asin(1.6 * math.sin(math.radians(30)))
+    ang = math.radians(30) - i
+    d = normalise((math.cos(ang), -0.1, math.sin(ang)))
+    e = normalise((math.cos(-ang), -0.1, math.sin(-ang)))  # the exit direction, mirrored
+    # The slit plate, 0.4 m before the entry face, across the light.
+    entry = ((C[0] + A[0]) / 2, (h0 + h1) / 2, (C[1] + A[1]) / 2)
+    c0 = tuple(entry[k] - 0.4 * d[k] for k in range(3))
+    u = normalise((-d[2], 0.0, d[0]))
+    v = normalise((u[1] * d[2] - u[2] * d[1], u[2] * d[0] - u[0] * d[2], u[0] * d[1] - u[1] * d[0]))
+    def at(x, y):
+        return tuple(c0[k] + u[k] * x + v[k] * y for k in range(3))
+    W, H, sw, sh = 5.0, 3.0, 0.012, 0.16  # plate half-size, slit half-size
+    plate = quad(at(-W, -H), at(W, -H), at(W, -sh), at(-W, -sh)) + quad(at(-W, sh), at(W, sh), at(W, H), at(-W, H)) + \
+        quad(at(-W, -sh), at(-sw, -sh), at(-sw, sh), at(-W, sh)) + quad(at(sw, -sh), at(W, -sh), at(W, sh), at(sw, sh))
+    plate = [(a, c, b_) for a, b_, c in plate] + plate  # seen from both sides
+    # The wall, 1.4 m along the exit ray, facing back.
+    exit_c = ((A[0] + B[0]) / 2, (h0 + h1) / 2, (A[1] + B[1]) / 2)
+    wc = tuple(exit_c[k] + 1.4 * e[k] for k in range(3))
+    n = normalise((-e[0], 0.0, -e[2]))
+    t = (-n[2], 0.0, n[0])
+    def wall_pt(x, y):
+        return (wc[0] + t[0] * x, y, wc[2] + t[2] * x)
+    wall = quad(wall_pt(1.5, 0), wall_pt(-1.5, 0), wall_pt(-1.5, 2.0), wall_pt(1.5, 2.0))
+    wall = outward(wall, tuple(wc[k] + 0.1 * e[k] for k in range(3)))  # facing the prism
+    floor = quad((-3, 0, -3), (-3, 0, 4), (4, 0, 4), (4, 0, -3))
+    objects = [("floor", floor, 0), ("wall", wall, 1), ("slit_plate", plate, 2), ("prism", prism, 3)]
+    mats = [diffuse("floor", (0.35, 0.35, 0.38)), diffuse("wall", (0.85, 0.85, 0.85)), diffuse("plate", (0.02, 0.02, 0.02)),
+            glass("flint", 1.6, dispersion=1.0)]
+    lights = [{"name": "sun", "type": "directional", "color": [1, 1, 1], "intensity": 25000.0}]
+    light_nodes = [{"name": "sun", "rotation": direction_quaternion(d), "extensions": {"KHR_lights_punctual": {"light": 0}}}]
+    spot = tuple(exit_c[k] + 1.4 * e[k] for k in range(3))
+    eye = (exit_c[0] + 0.45 * e[0] - 0.5 * n[0] * 0 + 0.25, 1.05, exit_c[2] + 0.45 * e[2] - 0.35)
+    showcase("scenes/prism_spectrum.gltf", objects, mats, lights, light_nodes, eye, (spot[0], 0.55, spot[2]), 0.6,
+             extensions=["KHR_materials_transmission", "KHR_materials_ior", "KHR_materials_volume",
+                         "KHR_materials_dispersion"])
+    return d, e
+
 
 if __name__ == "__main__":
     default_scene()
@@ -328,3 +458,4 @@ if __name__ == "__main__":
     materials()
     glb()
     checker()
+    prism_spectrum()

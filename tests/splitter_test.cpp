@@ -242,5 +242,37 @@ TEST(Splitter, CoincidentTrianglesAreLitOnce) {
   for (const Footprint& f : t.footprints) EXPECT_LT(f.triangle, 2);  // the first copy wins
 }
 
+// A double-sided plate made of two coincident, oppositely wound copies, cut by
+// a beam's near plane: the clipped copies meet the plane at rounded points, yet
+// they must still be judged coplanar (their depth order comes from the input
+// triangles), so the beam's light lands on one copy and the partition holds.
+// Found by the prism showcase scene, where such a beam lost half its flux.
+TEST(Splitter, CoincidentCopiesCutByTheNearPlane) {
+  std::vector<Triangle> tris;
+  const Vec3 a(-3, -1, -2), b(3, -1.2, -1.9), c(0.2, -0.8, 3);  // a tilted plate below
+  tris.push_back({{a, c, b}});
+  tris.push_back({{a, b, c}});
+  for (bool prism : {false, true}) {
+    Beam beam;
+    beam.apex = prism ? Apex::infinite(glm::normalize(Vec3(0.1, -1, 0.05))) : Apex(Vec3(0.05, 1, 0.1));
+    beam.corners = {{-0.3, 0, -0.2}, {0.4, 0, -0.25}, {0.1, 0, 0.35}};
+    if (orient3d(beam.apex, beam.corners[0], beam.corners[1], beam.corners[2]) == Sign::Negative)
+      std::swap(beam.corners[1], beam.corners[2]);
+    // A near plane slanting through the plate, so that both copies are clipped.
+    PointPlane near{Vec3(0, -1.0, 0), Vec3(1, -0.7, 0), Vec3(0, -1.1, 1)};
+    if (near.side(beam.apex) == Sign::Positive) near = near.flipped();
+    beam.near = near;
+    const SplitResult r = split_beam(tris, all_indices(tris.size()), beam);
+    const double want = beam_measure(beam.base(), beam.apex);
+    ASSERT_NEAR(total_measure(r, beam.apex), want, 1e-12 * want) << prism;
+    // The first copy takes the light; the second keeps at most rounding
+    // slivers (1e-17 of the beam), where constructed vertices fall off a plane.
+    double lit[2] = {0.0, 0.0};
+    for (const Fragment& f : r.fragments) lit[f.triangle] += beam_measure(f.polygon, beam.apex);
+    EXPECT_GT(lit[0], 0.1 * want) << prism;
+    EXPECT_LE(lit[1], 1e-15 * want) << prism;
+  }
+}
+
 }  // namespace
 }  // namespace frustra

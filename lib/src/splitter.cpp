@@ -44,7 +44,7 @@ Sign side_towards_apex(const Candidate& c, const Vec3& p) {
 struct SideCount {
   bool pos = false, neg = false;
 };
-SideCount sides_of(const Candidate& c, const ConvexPolygon& t) {
+SideCount sides_of(const Candidate& c, const Triangle& t) {
   SideCount s;
   for (const Vec3& p : t.v) {
     const Sign x = side_towards_apex(c, p);
@@ -106,20 +106,22 @@ bool coplanar_disjoint(const Triangle& a, const Triangle& b) {
   return separated_by(a, b) || separated_by(b, a);
 }
 
-// Depth order of candidates a and b over their common part, from their
-// occluders alone (so every piece of b gets the same answer). Pairs that cannot
-// overlap are told apart first: splitting by a plane they merely touch would
-// only cut rounding-sized slivers.
+// Depth order of candidates a and b over their common part, from their input
+// triangles alone (so every piece of b gets the same answer). Not from the
+// occluders: a near plane clips those at rounded points, which would make two
+// coplanar triangles seem to straddle each other. Pairs that cannot overlap
+// are told apart first: splitting by a plane they merely touch would only cut
+// rounding-sized slivers.
 Order depth_order(const Candidate& a, const Candidate& b) {
   if (cones_disjoint(a, b) || cones_disjoint(b, a)) return Order::Disjoint;
-  const SideCount a_vs_b = sides_of(b, a.occluder);
+  const SideCount a_vs_b = sides_of(b, *a.tri);
   if (!a_vs_b.pos && !a_vs_b.neg) {
     if (coplanar_disjoint(*a.tri, *b.tri)) return Order::Disjoint;
     return a.index < b.index ? Order::AInFront : Order::BInFront;
   }
   if (!a_vs_b.neg) return Order::AInFront;
   if (!a_vs_b.pos) return Order::BInFront;
-  const SideCount b_vs_a = sides_of(a, b.occluder);
+  const SideCount b_vs_a = sides_of(a, *b.tri);
   if (!b_vs_a.pos) return Order::AInFront;
   if (!b_vs_a.neg) return Order::BInFront;
   return Order::Split;

@@ -21,6 +21,10 @@
 namespace frustra {
 namespace {
 
+// Size of a flux for thresholds: spectral bands may carry negative amounts of
+// a channel (colours outside the sRGB gamut), so the channels' magnitudes add.
+double magnitude(const Spectrum& s) { return std::abs(s.x) + std::abs(s.y) + std::abs(s.z); }
+
 struct BeamResult {
   std::vector<Footprint> footprints;
   LedgerEntry ledger;
@@ -138,8 +142,13 @@ class LightPass {
     out.stats.filter_failures += after.filter_failures - before.filter_failures;
   }
 
+  // The beam's measure of `poly` (solid angle or cross-section, weighted by a
+  // spot's falloff): its flux through `poly` is its intensity times this.
+  double measure(const Beam& beam, const ConvexPolygon& poly) const {
+    return falloff_measure(scene_.lights[beam.light], beam.axis, poly, beam.apex);
+  }
   Spectrum flux_through(const Beam& beam, const ConvexPolygon& poly) const {
-    return beam.intensity * falloff_measure(scene_.lights[beam.light], beam.axis, poly, beam.apex);
+    return beam.intensity * measure(beam, poly);
   }
 
   // Whether a child carrying `kept` may be traced; if not it ends here, booked
@@ -147,7 +156,8 @@ class LightPass {
   // `whole` is the fraction of its fragment's flux that the child's piece
   // holds: with the parent's share, the child is judged as the uncut beam.
   bool admit(const Beam& parent, const Spectrum& kept, double whole, BeamResult& out) const {
-    if (sum(kept) <= 0.0 || sum(kept) < parent.share * whole * options_.min_flux * light_flux_[parent.light]) {
+    if (magnitude(kept) == 0.0 ||
+        magnitude(kept) < parent.share * whole * options_.min_flux * light_flux_[parent.light]) {
       out.ledger.culled += kept;
       ++out.stats.culled;
       return false;
@@ -166,8 +176,8 @@ class LightPass {
   // the per-band shape of `intensity`. False (and nothing spawned) when the
   // section is degenerate as seen from the new apex.
   bool spawn(const Beam& parent, const Apex& apex, ConvexPolygon section, const Triangle& tri,
-             bool parent_on_front, BeamKind kind, const Spectrum& intensity,
-             const std::optional<Vec3>& axis, const Spectrum& kept, double whole,
+             bool parent_on_front, BeamKind kind, const std::optional<Vec3>& axis, const Spectrum& kept,
+             double whole,
              std::vector<Beam>& children) const {
     // Seen from a mirror image the section's orientation reverses.
     if (kind == BeamKind::Reflected) std::reverse(section.v.begin(), section.v.end());
@@ -191,12 +201,10 @@ class LightPass {
     if (kind == BeamKind::Refracted && !scene_.materials[tri.material].thin_walled)
       child.medium = parent_on_front ? tri.material : -1;
     child.axis = axis;
-    child.intensity = intensity;
-    // The child carries exactly what its parent booked for it: rescale for the
-    // rounding between the section as the parent and as the child measure it.
-    const double carried = sum(flux_through(child, child.base()));
-    if (!(carried > 0.0)) return false;
-    child.intensity *= sum(kept) / carried;
+    // The child carries exactly what its parent booked for it, per band.
+    const double m = measure(child, child.base());
+    if (!(m > 0.0)) return false;
+    child.intensity = kept / m;
     child.id = parent.id;
     child.parent = parent.id;
     child.generation = parent.generation + 1;
@@ -218,8 +226,7 @@ class LightPass {
     // The mirror image of the apex; of an apex at infinity, the reflected direction.
     const Apex image = beam.apex.at_infinity ? Apex::infinite(frustra::reflect(beam.apex.p, glm::normalize(n)))
                                              : Apex(reflect_point(beam.apex.p, tri.v[0], n));
-    if (!spawn(beam, image, piece, tri, front, BeamKind::Reflected, beam.intensity * factor, axis, kept, whole,
-               children)) {
+    if (!spawn(beam, image, piece, tri, front, BeamKind::Reflected, axis, kept, whole, children)) {
       out.ledger.culled += kept;  // degenerate as seen from the image: nothing to carry
       ++out.stats.culled;
       return sum(kept);
@@ -236,11 +243,12 @@ class LightPass {
   // rays (an apex at infinity) stay parallel through a flat interface, with one
   // Fresnel factor: exact, with nothing to fit.
   double refract_piece(const Beam& beam, const ConvexPolygon& piece, const Triangle& tri, bool front,
-                       const Material& mat, int depth, double fragment_flux, double scale,
+                       const Material& mat, int depth, double fragment_measure, double scale,
                        BeamResult& out, std::vector<Beam>& children) {
-    const Spectrum flux = flux_through(beam, piece) * scale;
-    if (depth == 0) fragment_flux = sum(flux);
-    const double whole = fragment_flux > 0.0 ? sum(flux) / fragment_flux : 1.0;
+    const double m = measure(beam, piece);
+    const Spectrum flux = beam.intensity * (m * scale);
+    if (depth == 0) fragment_measure = m;
+    const double whole = fragment_measure > 0.0 ? m / fragment_measure : 1.0;
     const Vec3 n = glm::normalize(tri.normal());
     const Vec3 facing = front ? n : -n;  // towards the side the light comes from
     const bool thin = mat.thin_walled;
@@ -274,7 +282,7 @@ class LightPass {
     auto split_on = [&]() {
       double ended = 0.0;
       for (const ConvexPolygon& sub : subdivide(piece))
-        ended += refract_piece(beam, sub, tri, front, mat, depth + 1, fragment_flux, scale, out, children);
+        ended += refract_piece(beam, sub, tri, front, mat, depth + 1, fragment_measure, scale, out, children);
       return ended;
     };
     if (any_tir && !all_tir && may_subdivide) return split_on();
@@ -309,9 +317,7 @@ class LightPass {
     const Spectrum kept = flux * (1.0 - r);
     if (!admit(beam, kept, whole, out)) return ended + sum(kept);
     // Uniform over the child by construction: its flux over its measure.
-    const double measure = beam_measure(piece, apex);
-    if (!(measure > 0.0) || !spawn(beam, apex, piece, tri, front, BeamKind::Refracted, kept / measure,
-                                   std::nullopt, kept, whole, children)) {
+    if (!spawn(beam, apex, piece, tri, front, BeamKind::Refracted, std::nullopt, kept, whole, children)) {
       out.ledger.culled += kept;
       ++out.stats.culled;
       return ended + sum(kept);
@@ -348,7 +354,7 @@ class LightPass {
         Beam banded = beam;
         banded.band = int(k);
         banded.intensity *= options_.bands.colour[k];
-        banded.share *= std::max(sum(options_.bands.colour[k]) / 3.0, 1e-300);
+        banded.share /= double(options_.bands.size());
         ended += refract_piece(banded, frag.polygon, tri, frag.front, mat, 0, 0.0, scale, out, children);
       }
       return ended;
@@ -406,7 +412,7 @@ class LightPass {
     for (auto& [piece, t] : pieces) {
       Beam tinted = beam;
       tinted.intensity *= t;
-      tinted.share *= std::max(sum(flux_through(beam, piece)) * scale / std::max(sum(flux), 1e-300), 1e-300);
+      tinted.share *= measure(beam, piece) / std::max(measure(beam, frag.polygon), 1e-300);
       Fragment part{frag.triangle, piece, frag.front};
       ended += book_fragment(tinted, part, flux_through(tinted, piece) * scale, scale, out, children, current);
     }
@@ -444,17 +450,20 @@ class LightPass {
     // and down a chain of slivers it would compound. Each beam's parts are
     // therefore scaled to carry exactly what the beam carries (the largest
     // scaling is reported; the partition tests bound it on ordinary beams).
+    // (The scale is a ratio of measures, the same for every band.)
     std::vector<Spectrum> escaped_flux, fragment_flux;
     double parts = 0.0;
     for (const ConvexPolygon& piece : split.escaped) {
-      escaped_flux.push_back(flux_through(beam, piece));
-      parts += sum(escaped_flux.back());
+      const double m = measure(beam, piece);
+      escaped_flux.push_back(beam.intensity * m);
+      parts += m;
     }
     for (const Fragment& frag : split.fragments) {
-      fragment_flux.push_back(flux_through(beam, frag.polygon));
-      parts += sum(fragment_flux.back());
+      const double m = measure(beam, frag.polygon);
+      fragment_flux.push_back(beam.intensity * m);
+      parts += m;
     }
-    const double carried = sum(flux_through(beam, beam.base()));
+    const double carried = measure(beam, beam.base());
     const double scale = parts > 0.0 ? carried / parts : 1.0;
     out.stats.max_partition_error = std::max(out.stats.max_partition_error, std::abs(scale - 1.0));
     double finished = 0.0;  // flux that ends in this beam, for the progress report
