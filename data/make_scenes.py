@@ -440,11 +440,14 @@ def prism_spectrum():
     objects = [("floor", floor, 0), ("wall", wall, 1), ("slit_plate", plate, 2), ("prism", prism, 3)]
     mats = [diffuse("floor", (0.35, 0.35, 0.38)), diffuse("wall", (0.85, 0.85, 0.85)), diffuse("plate", (0.02, 0.02, 0.02)),
             glass("flint", 1.6, dispersion=1.0)]
-    lights = [{"name": "sun", "type": "directional", "color": [1, 1, 1], "intensity": 25000.0}]
-    light_nodes = [{"name": "sun", "rotation": direction_quaternion(d), "extensions": {"KHR_lights_punctual": {"light": 0}}}]
-    spot = tuple(exit_c[k] + 1.4 * e[k] for k in range(3))
-    eye = (exit_c[0] + 0.45 * e[0] - 0.5 * n[0] * 0 + 0.25, 1.05, exit_c[2] + 0.45 * e[2] - 0.35)
-    showcase("scenes/prism_spectrum.gltf", objects, mats, lights, light_nodes, eye, (spot[0], 0.55, spot[2]), 0.6,
+    # A dim warm lamp above shows the room; the sun through the slit makes the spectrum.
+    lights = [{"name": "sun", "type": "directional", "color": [1, 1, 1], "intensity": 25000.0},
+              {"name": "lamp", "type": "point", "color": [1.0, 0.85, 0.7], "intensity": 1200.0}]
+    light_nodes = [{"name": "sun", "rotation": direction_quaternion(d), "extensions": {"KHR_lights_punctual": {"light": 0}}},
+                   {"name": "lamp", "translation": [0.3, 2.4, -0.6], "extensions": {"KHR_lights_punctual": {"light": 1}}}]
+    target = tuple(exit_c[k] + 0.9 * e[k] for k in range(3))
+    eye = (target[0] - 1.0, 1.0, target[2] - 1.0)
+    showcase("scenes/prism_spectrum.gltf", objects, mats, lights, light_nodes, eye, (target[0], 0.4, target[2]), 0.75,
              extensions=["KHR_materials_transmission", "KHR_materials_ior", "KHR_materials_volume",
                          "KHR_materials_dispersion"])
     return d, e

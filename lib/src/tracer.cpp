@@ -154,10 +154,11 @@ class LightPass {
   // Whether a child carrying `kept` may be traced; if not it ends here, booked
   // as culled (below the flux threshold) or truncated (beyond the depth cap).
   // `whole` is the fraction of its fragment's flux that the child's piece
-  // holds: with the parent's share, the child is judged as the uncut beam.
+  // holds (cut for accuracy, or into wavelength bands): the child is judged
+  // as the uncut fragment would be. Its own children are judged on their own
+  // flux: that is what bounds the tree.
   bool admit(const Beam& parent, const Spectrum& kept, double whole, BeamResult& out) const {
-    if (magnitude(kept) == 0.0 ||
-        magnitude(kept) < parent.share * whole * options_.min_flux * light_flux_[parent.light]) {
+    if (magnitude(kept) == 0.0 || magnitude(kept) < whole * options_.min_flux * light_flux_[parent.light]) {
       out.ledger.culled += kept;
       ++out.stats.culled;
       return false;
@@ -177,7 +178,6 @@ class LightPass {
   // section is degenerate as seen from the new apex.
   bool spawn(const Beam& parent, const Apex& apex, ConvexPolygon section, const Triangle& tri,
              bool parent_on_front, BeamKind kind, const std::optional<Vec3>& axis, const Spectrum& kept,
-             double whole,
              std::vector<Beam>& children) const {
     // Seen from a mirror image the section's orientation reverses.
     if (kind == BeamKind::Reflected) std::reverse(section.v.begin(), section.v.end());
@@ -194,7 +194,6 @@ class LightPass {
     if (child.near->side(apex) != Sign::Negative) return false;
     child.light = parent.light;
     child.band = parent.band;
-    child.share = parent.share * whole;
     // Refraction into a solid enters its medium, out of it returns to air;
     // reflections and thin sheets keep the medium the light is in.
     child.medium = parent.medium;
@@ -226,7 +225,7 @@ class LightPass {
     // The mirror image of the apex; of an apex at infinity, the reflected direction.
     const Apex image = beam.apex.at_infinity ? Apex::infinite(frustra::reflect(beam.apex.p, glm::normalize(n)))
                                              : Apex(reflect_point(beam.apex.p, tri.v[0], n));
-    if (!spawn(beam, image, piece, tri, front, BeamKind::Reflected, axis, kept, whole, children)) {
+    if (!spawn(beam, image, piece, tri, front, BeamKind::Reflected, axis, kept, children)) {
       out.ledger.culled += kept;  // degenerate as seen from the image: nothing to carry
       ++out.stats.culled;
       return sum(kept);
@@ -247,7 +246,6 @@ class LightPass {
                        BeamResult& out, std::vector<Beam>& children) {
     const double m = measure(beam, piece);
     const Spectrum flux = beam.intensity * (m * scale);
-    if (depth == 0) fragment_measure = m;
     const double whole = fragment_measure > 0.0 ? m / fragment_measure : 1.0;
     const Vec3 n = glm::normalize(tri.normal());
     const Vec3 facing = front ? n : -n;  // towards the side the light comes from
@@ -317,7 +315,7 @@ class LightPass {
     const Spectrum kept = flux * (1.0 - r);
     if (!admit(beam, kept, whole, out)) return ended + sum(kept);
     // Uniform over the child by construction: its flux over its measure.
-    if (!spawn(beam, apex, piece, tri, front, BeamKind::Refracted, std::nullopt, kept, whole, children)) {
+    if (!spawn(beam, apex, piece, tri, front, BeamKind::Refracted, std::nullopt, kept, children)) {
       out.ledger.culled += kept;
       ++out.stats.culled;
       return ended + sum(kept);
@@ -330,9 +328,10 @@ class LightPass {
   // Where a fragment's light goes by the material it lands on: absorbed on the
   // back of a one-sided surface, reflected by a mirror, split by glass,
   // deposited on a diffuse surface (as a piece of the beam's footprint on the
-  // triangle, indexed by `current`). Returns the flux that ended here.
-  double book_fragment(const Beam& beam, Fragment& frag, const Spectrum& flux, double scale, BeamResult& out,
-                       std::vector<Beam>& children, std::size_t& current) {
+  // triangle, indexed by `current`). `whole` is the fraction of its uncut
+  // fragment that frag is (see admit). Returns the flux that ended here.
+  double book_fragment(const Beam& beam, Fragment& frag, const Spectrum& flux, double scale, double whole,
+                       BeamResult& out, std::vector<Beam>& children, std::size_t& current) {
     const Triangle& tri = scene_.triangles[frag.triangle];
     const Material& mat = scene_.materials[tri.material];
     if (!frag.front && !mat.double_sided && mat.kind != MaterialKind::Glass) {
@@ -342,11 +341,12 @@ class LightPass {
     if (mat.kind == MaterialKind::Mirror) {
       out.ledger.absorbed += flux * (Spectrum(1.0) - mat.base_color);
       return sum(flux * (Spectrum(1.0) - mat.base_color)) +
-             reflect_piece(beam, frag.polygon, tri, frag.front, mat.base_color, flux, 1.0, out, children);
+             reflect_piece(beam, frag.polygon, tri, frag.front, mat.base_color, flux, whole, out, children);
     }
     if (mat.kind == MaterialKind::Glass) {
+      const double uncut = measure(beam, frag.polygon) / whole;
       if (!mat.dispersive() || beam.band >= 0)
-        return refract_piece(beam, frag.polygon, tri, frag.front, mat, 0, 0.0, scale, out, children);
+        return refract_piece(beam, frag.polygon, tri, frag.front, mat, 0, uncut, scale, out, children);
       // Dispersion: one beam per band from here on, each with its share of
       // every channel (the shares sum to one, so the flux is unchanged).
       double ended = 0.0;
@@ -354,8 +354,8 @@ class LightPass {
         Beam banded = beam;
         banded.band = int(k);
         banded.intensity *= options_.bands.colour[k];
-        banded.share /= double(options_.bands.size());
-        ended += refract_piece(banded, frag.polygon, tri, frag.front, mat, 0, 0.0, scale, out, children);
+        ended += refract_piece(banded, frag.polygon, tri, frag.front, mat, 0, uncut * double(options_.bands.size()),
+                               scale, out, children);
       }
       return ended;
     }
@@ -408,13 +408,13 @@ class LightPass {
     for (int c = 0; c < 3; ++c) left[c] = whole[c] > 0.0 ? left[c] * flux[c] / whole[c] : 0.0;
     out.ledger.absorbed += flux - left;
     double ended = sum(flux - left);
-    if (deposits) return ended + book_fragment(beam, frag, left, scale, out, children, current);
+    if (deposits) return ended + book_fragment(beam, frag, left, scale, 1.0, out, children, current);
     for (auto& [piece, t] : pieces) {
       Beam tinted = beam;
       tinted.intensity *= t;
-      tinted.share *= measure(beam, piece) / std::max(measure(beam, frag.polygon), 1e-300);
       Fragment part{frag.triangle, piece, frag.front};
-      ended += book_fragment(tinted, part, flux_through(tinted, piece) * scale, scale, out, children, current);
+      const double whole = measure(beam, piece) / std::max(measure(beam, frag.polygon), 1e-300);
+      ended += book_fragment(tinted, part, flux_through(tinted, piece) * scale, scale, whole, out, children, current);
     }
     return ended;
   }
@@ -477,7 +477,7 @@ class LightPass {
       Fragment& frag = split.fragments[fi];
       const Spectrum flux = fragment_flux[fi] * scale;
       if (beam.medium < 0 || !beam.near || !scene_.materials[beam.medium].attenuates()) {
-        finished += book_fragment(beam, frag, flux, scale, out, reflected, current);
+        finished += book_fragment(beam, frag, flux, scale, 1.0, out, reflected, current);
         continue;
       }
       finished += book_in_medium(beam, frag, flux, scale, out, reflected, current);

@@ -35,11 +35,6 @@ struct Beam {
   // The glass material whose volume the beam travels through (it entered
   // across its near plane), or -1 in air.
   int medium = -1;
-  // The fraction of an uncut beam that this one is, where beams were cut for
-  // accuracy or to bound work (quartered, refracted pieces subdivided, split
-  // into wavelength bands) rather than by what they hit: the flux threshold
-  // judges a beam as the uncut one, so cutting it up never culls it.
-  double share = 1.0;
   // Light per unit of the beam's measure (see beam_measure), per band, before
   // the light's own angular falloff: radiant intensity about a finite apex
   // (W/sr), irradiance across the rays for an apex at infinity (W/m^2). The
