@@ -16,10 +16,6 @@
 
 namespace {
 
-// Bands for a dispersive scene when none are asked for: 12.5 nm each, fine
-// enough that a prism's spectrum shows no banding at ordinary image sizes.
-constexpr int kDefaultSpectralBands = 32;
-
 double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
@@ -98,10 +94,10 @@ int main(int argc, char** argv) {
     const double load_s = seconds_since(t_load);
 
     trace.threads = threads;
-    bool dispersive = false;
-    for (const frustra::Material& m : scene.materials) dispersive |= m.kind == frustra::MaterialKind::Glass && m.dispersive();
-    if (spectral == 0 && dispersive && !rgb) spectral = kDefaultSpectralBands;
-    trace.bands = spectral > 0 ? frustra::Bands::spectral(spectral) : frustra::Bands::rgb();
+    trace.bands = spectral > 0 ? frustra::Bands::spectral(spectral)
+                  : rgb        ? frustra::Bands::rgb()
+                               : frustra::default_bands(scene);
+    if (spectral == 0 && !rgb && trace.bands.size() != 3) spectral = int(trace.bands.size());
     frustra::app::ProgressBar light_bar("light pass", !quiet);
     trace.progress = [&](double f) { light_bar.update(f); };
     const frustra::LightTransport transport = frustra::trace_lights(scene, trace);

@@ -276,7 +276,7 @@ def look_at_quaternion(eye, target):
     return [x, y, z, w]
 
 
-def default_scene():
+def shadows_room():
     # A corner of a room with a box, a tall block, a faceted sphere and a thin
     # column under a warm point light and a cool spot light: hard, exact
     # shadows, coloured where only one light reaches.
@@ -317,7 +317,7 @@ def default_scene():
                "spot": {"innerConeAngle": 0.45, "outerConeAngle": 0.6}}]
     cameras = [{"name": "camera", "type": "perspective",
                 "perspective": {"yfov": 0.75, "aspectRatio": 1.5, "znear": 0.05}}]
-    write("scenes/default.gltf", gltf(meshes, nodes, b.buffers(), b.accessors, b.views, lights, cameras, mats))
+    write("scenes/shadows_room.gltf", gltf(meshes, nodes, b.buffers(), b.accessors, b.views, lights, cameras, mats))
 
 # --- Showcase scenes -------------------------------------------------------
 
@@ -453,8 +453,102 @@ def prism_spectrum():
     return d, e
 
 
+def grid_uv(tris, scale, offset=(0.0, 0.0)):
+    """Per-triangle uvs (x, z) * scale + offset for horizontal surfaces."""
+    return [tuple(((p[0] + offset[0]) * scale, (p[2] + offset[1]) * scale) for p in t) for t in tris]
+
+
+def tiles_extra():
+    return {"textures": [{"name": "tiles", "source": 0, "sampler": 0}],
+            "samplers": [{"magFilter": 9728, "minFilter": 9728, "wrapS": 10497, "wrapT": 10497}],
+            "images": [{"uri": "data:image/png;base64," + base64.b64encode(png(TILES)).decode()}]}
+
+
+# Pool tiles: white and pale blue, 2 x 2 texels.
+TILES = [[(235, 240, 240), (120, 175, 215)], [(120, 175, 215), (235, 240, 240)]]
+
+
+def pool_caustics():
+    # Sunlight through a rippled water surface (ior 1.33, a little blue-green
+    # attenuation) onto a tiled pool floor: every water triangle refracts the
+    # parallel sun into a parallel beam, so the caustic network is exact.
+    half, depth, rim = 1.5, 0.6, 0.85
+    n = 60
+    def height(x, z):
+        return depth + 0.008 * math.sin(9.1 * x + 3.3 * z) + 0.006 * math.sin(-5.2 * x + 11.7 * z + 0.5) + \
+            0.005 * math.sin(13.9 * x - 6.1 * z + 2.0) + 0.004 * math.sin(4.0 * x + 15.0 * z + 1.0)
+    xs = [-half + 2 * half * i / n for i in range(n + 1)]
+    water = []
+    for i in range(n):
+        for k in range(n):
+            p = [(xs[i], height(xs[i], xs[k]), xs[k]), (xs[i], height(xs[i], xs[k + 1]), xs[k + 1]),
+                 (xs[i + 1], height(xs[i + 1], xs[k + 1]), xs[k + 1]), (xs[i + 1], height(xs[i + 1], xs[k]), xs[k])]
+            water += quad(*p)  # counter-clockwise seen from above: front up, towards the air
+    floor = quad((-half, 0, -half), (-half, 0, half), (half, 0, half), (half, 0, -half))
+    walls = []
+    for a, b_ in [((-half, -half), (half, -half)), ((half, -half), (half, half)), ((half, half), (-half, half)),
+                  ((-half, half), (-half, -half))]:
+        walls += quad((a[0], 0, a[1]), (b_[0], 0, b_[1]), (b_[0], rim, b_[1]), (a[0], rim, a[1]))
+    walls = [(a, c, b_) for a, b_, c in outward(walls, (0.0, rim / 2, 0.0))]  # facing into the pool
+    big = 4.0
+    deck = quad((-big, rim, -big), (-big, rim, -half), (big, rim, -half), (big, rim, -big)) + \
+        quad((-big, rim, half), (-big, rim, big), (big, rim, big), (big, rim, half)) + \
+        quad((-big, rim, -half), (-big, rim, half), (-half, rim, half), (-half, rim, -half)) + \
+        quad((half, rim, -half), (half, rim, half), (big, rim, half), (big, rim, -half))
+    deck = [(a, b_, c) if cross(sub(b_, a), sub(c, a))[1] > 0 else (a, c, b_) for a, b_, c in deck]
+    floor = [(a, b_, c) if cross(sub(b_, a), sub(c, a))[1] > 0 else (a, c, b_) for a, b_, c in floor]
+    objects = [("pool_floor", floor, 0, grid_uv(floor, 4.0)), ("pool_walls", walls, 1), ("deck", deck, 2),
+               ("water", water, 3)]
+    mats = [diffuse("tiles", (0.9, 0.9, 0.9), texture=0), diffuse("pool_wall", (0.55, 0.75, 0.85)),
+            diffuse("stone", (0.7, 0.66, 0.6)), glass("water", 1.33, attenuation=((0.7, 0.9, 0.93), 1.5))]
+    sun = normalise((0.3, -1.0, 0.2))
+    lights = [{"name": "sun", "type": "directional", "color": [1.0, 0.97, 0.9], "intensity": 1400.0}]
+    light_nodes = [{"name": "sun", "rotation": direction_quaternion(sun), "extensions": {"KHR_lights_punctual": {"light": 0}}}]
+    showcase("scenes/pool_caustics.gltf", objects, mats, lights, light_nodes, (0.2, 2.3, 2.6), (-0.1, 0.0, -0.2), 0.8,
+             extra=tiles_extra(), extensions=["KHR_materials_transmission", "KHR_materials_ior", "KHR_materials_volume"])
+
+
+def glass_sphere_caustic():
+    # The default scene: a faceted glass ball over a tiled floor under a spot
+    # light. The caustic, the shadow's bright core, the glints of single
+    # facets, and the floor seen through the ball.
+    floor = quad((-3, 0, -3), (-3, 0, 3), (3, 0, 3), (3, 0, -3))
+    floor = [(a, b_, c) if cross(sub(b_, a), sub(c, a))[1] > 0 else (a, c, b_) for a, b_, c in floor]
+    back = quad((-3, 0, -1.5), (3, 0, -1.5), (3, 2.5, -1.5), (-3, 2.5, -1.5))
+    back = outward(back, (0.0, 1.0, -5.0))
+    ball = icosphere((0.0, 0.75, 0.0), 0.45, 3)
+    objects = [("floor", floor, 0, grid_uv(floor, 2.0)), ("back_wall", back, 1), ("ball", ball, 2)]
+    mats = [diffuse("tiles", (0.85, 0.85, 0.85), texture=0), diffuse("wall", (0.7, 0.65, 0.6)), glass("crystal", 1.5)]
+    spot_pos = (0.35, 2.6, 0.25)
+    lights = [{"name": "spot", "type": "spot", "color": [1.0, 0.95, 0.85], "intensity": 9000.0,
+               "spot": {"innerConeAngle": 0.35, "outerConeAngle": 0.55}}]
+    light_nodes = [{"name": "spot", "translation": list(spot_pos), "rotation": look_at_quaternion(spot_pos, (-0.1, 0, -0.1)),
+                    "extensions": {"KHR_lights_punctual": {"light": 0}}}]
+    showcase("scenes/default.gltf", objects, mats, lights, light_nodes, (1.1, 1.5, 2.6), (-0.1, 0.35, -0.2),
+             0.75, extra=tiles_extra(), extensions=["KHR_materials_transmission", "KHR_materials_ior",
+                                                    "KHR_materials_volume"])
+
+
+def mirror_corridor():
+    # Two facing mirrors (reflectance 0.85) with a lamp, a box and a ball
+    # between them: the corridor of images ends at the depth cap, booked.
+    floor = quad((-1.2, 0, -3), (-1.2, 0, 3), (1.2, 0, 3), (1.2, 0, -3))
+    floor = [(a, b_, c) if cross(sub(b_, a), sub(c, a))[1] > 0 else (a, c, b_) for a, b_, c in floor]
+    # Wound to face the corridor: away from a point outside each.
+    left = outward(quad((-1.0, 0, -3), (-1.0, 0, 3), (-1.0, 2.2, 3), (-1.0, 2.2, -3)), (-5.0, 1.0, 0.0))
+    right = outward(quad((1.0, 0, -3), (1.0, 0, 3), (1.0, 2.2, 3), (1.0, 2.2, -3)), (5.0, 1.0, 0.0))
+    objects = [("floor", floor, 0, grid_uv(floor, 2.0)), ("mirror_left", left, 1), ("mirror_right", right, 1),
+               ("box", box((-0.3, 0.25, -0.4), (0.5, 0.5, 0.5), 0.4), 2), ("ball", icosphere((0.35, 0.3, 0.5), 0.3, 2), 3)]
+    mats = [diffuse("tiles", (0.8, 0.8, 0.8), texture=0), mirror("mirror", 0.85), diffuse("red", (0.8, 0.2, 0.15)),
+            diffuse("white", (0.85, 0.85, 0.8))]
+    lights = [{"name": "lamp", "type": "point", "color": [1.0, 0.9, 0.75], "intensity": 900.0}]
+    light_nodes = [{"name": "lamp", "translation": [0.1, 1.8, 0.2], "extensions": {"KHR_lights_punctual": {"light": 0}}}]
+    showcase("scenes/mirror_corridor.gltf", objects, mats, lights, light_nodes, (0.6, 1.2, 2.8), (-0.9, 0.5, -0.2), 0.8,
+             extra=tiles_extra())
+
+
 if __name__ == "__main__":
-    default_scene()
+    shadows_room()
     strip_and_fan()
     hierarchy()
     blender_like()
@@ -462,3 +556,6 @@ if __name__ == "__main__":
     glb()
     checker()
     prism_spectrum()
+    pool_caustics()
+    glass_sphere_caustic()
+    mirror_corridor()

@@ -10,15 +10,18 @@
 namespace frustra {
 namespace {
 
-// Every scene the project ships (all of data/ but the deliberately broken
-// files) balances: emitted = deposited + escaped + absorbed + culled + truncated.
+// Issue 3, test 5: every scene the project ships (all of data/ but the
+// deliberately broken files), traced as frustra-render traces it by default,
+// balances: emitted = deposited + escaped + absorbed + culled + truncated.
 TEST(Ledger, BalancesOnEveryShippedScene) {
   int scenes = 0;
   for (const auto& entry : std::filesystem::recursive_directory_iterator(testing::data_dir())) {
     const auto ext = entry.path().extension();
     if ((ext != ".gltf" && ext != ".glb") || entry.path().parent_path().filename() == "bad") continue;
     const Scene s = load_gltf(entry.path().string());
-    const LightTransport t = trace_lights(s);
+    TraceOptions options;
+    options.bands = default_bands(s);
+    const LightTransport t = trace_lights(s, options);
     for (const LedgerEntry& e : t.ledger.lights) {
       EXPECT_LE(e.rel_imbalance(), 1e-12) << entry.path() << " " << e.light;
       EXPECT_GT(sum(e.emitted), 0.0) << entry.path() << " " << e.light;
@@ -26,7 +29,7 @@ TEST(Ledger, BalancesOnEveryShippedScene) {
     EXPECT_LE(t.ledger.total().rel_imbalance(), 1e-12) << entry.path();
     ++scenes;
   }
-  EXPECT_GE(scenes, 7);  // data/refs, data/loader and data/scenes
+  EXPECT_GE(scenes, 12);  // data/refs, data/loader and data/scenes
 }
 
 TEST(Ledger, JsonHasTotalAndPerLightEntries) {

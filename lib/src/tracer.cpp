@@ -497,6 +497,12 @@ class LightPass {
 
 }  // namespace
 
+Bands default_bands(const Scene& scene) {
+  for (const Material& m : scene.materials)
+    if (m.kind == MaterialKind::Glass && m.dispersive()) return Bands::spectral(kDefaultSpectralBands);
+  return Bands::rgb();
+}
+
 LightTransport trace_lights(const Scene& scene, const TraceOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   std::optional<tbb::global_control> threads;

@@ -46,6 +46,12 @@ struct TraceOptions {
   std::function<void(double)> progress;
 };
 
+// Bands for a scene when none are asked for: kDefaultSpectralBands spectral
+// bands (12.5 nm each, fine enough that a prism's spectrum shows little
+// banding) when some glass is dispersive, the three rgb bands otherwise.
+inline constexpr int kDefaultSpectralBands = 32;
+Bands default_bands(const Scene& scene);
+
 struct TraceStats {
   std::uint64_t beams = 0;        // beams split (leaves of the subdivision)
   std::uint64_t subdivided = 0;   // beams quartered
