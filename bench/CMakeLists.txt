@@ -4,3 +4,10 @@ target_link_libraries(frustra_bench PRIVATE frustra::frustra benchmark::benchmar
 target_include_directories(frustra_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_options(frustra_bench PRIVATE -Wall -Wextra)
 target_compile_definitions(frustra_bench PRIVATE FRUSTRA_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+
+# Not a Google Benchmark: a table of accuracy against the refraction tolerance.
+add_executable(frustra_tolerance_convergence tolerance_convergence.cpp)
+target_link_libraries(frustra_tolerance_convergence PRIVATE frustra::frustra)
+target_include_directories(frustra_tolerance_convergence PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_compile_options(frustra_tolerance_convergence PRIVATE -Wall -Wextra)
+target_compile_definitions(frustra_tolerance_convergence PRIVATE FRUSTRA_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

@@ -4,6 +4,7 @@
 #include "frustra/lights.h"
 #include "frustra/renderer.h"
 #include "frustra/tracer.h"
+#include "support/reference.h"
 #include "support/scene_builder.h"
 
 #include <gtest/gtest.h>
@@ -97,12 +98,7 @@ TEST(Directional, SunlitFloorRadiance) {
   add_directional_light(s, dir, Spectrum(2.0));
   add_camera(s, {0, 2, 3}, {0, 0, 0}, 0.8, 4.0 / 3.0);
   s.finalise();
-  const LightTransport t = trace_lights(s);
-  const FootprintIndex index(t.footprints, s.triangles);
-  RenderOptions o;
-  o.width = 64;
-  o.spp = 4;
-  const Film film = render_camera(s, index, o);
+  const Film film = testing::render_scene(s, 64, 4);
   const Spectrum want = Spectrum(0.5, 0.8, 0.25) / kPi * 2.0 * -dir.y;
   int seen = 0;
   for (const Spectrum& px : film.pixels) {

@@ -21,14 +21,7 @@ using testing::add_point_light;
 using testing::add_quad;
 using testing::data_dir;
 
-Film render(const Scene& scene, int width, int spp) {
-  const LightTransport t = trace_lights(scene);
-  const FootprintIndex index(t.footprints, scene.triangles);
-  RenderOptions options;
-  options.width = width;
-  options.spp = spp;
-  return render_camera(scene, index, options);
-}
+using testing::render_scene;
 
 // Test 1 of issue 2: the diffuse floor under a point light against the exact
 // (analytic) image, by the rule of shared/README.md over the mask.
@@ -79,7 +72,7 @@ TEST(Render, NoCracksBetweenSharedEdgesAndTJunctions) {
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(db[c], da[c], 1e-12 * da[c]);
   EXPECT_GT(b.stats.subdivided, 0u);  // the fine floor is split over more, smaller beams
 
-  const Film fa = render(coarse, 96, 9), fb = render(fine, 96, 9);
+  const Film fa = render_scene(coarse, 96, 9), fb = render_scene(fine, 96, 9);
   ASSERT_EQ(fa.pixels.size(), fb.pixels.size());
   std::size_t lit = 0;
   for (std::size_t i = 0; i < fa.pixels.size(); ++i)

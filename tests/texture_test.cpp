@@ -6,6 +6,7 @@
 #include "frustra/renderer.h"
 #include "frustra/texture.h"
 #include "frustra/tracer.h"
+#include "support/reference.h"
 #include "support/scene_builder.h"
 
 #include <gtest/gtest.h>
@@ -68,12 +69,7 @@ TEST(Texture, CheckerboardFloorRadianceAtKnownTexels) {
   lo.light_units = LightUnits::Radiometric;
   const Scene scene = load_gltf(data_dir() + "/loader/checker.gltf", lo);
   ASSERT_EQ(scene.textures.size(), 1u);
-  const LightTransport t = trace_lights(scene);
-  const FootprintIndex index(t.footprints, scene.triangles);
-  RenderOptions o;
-  o.width = 48;
-  o.spp = 4;
-  const Film film = render_camera(scene, index, o);
+  const Film film = testing::render_scene(scene, 48, 4);
   const Camera& cam = scene.camera();
   const double white = 1.0, blue[3] = {srgb_to_linear(64 / 255.0), srgb_to_linear(128 / 255.0),
                                        srgb_to_linear(192 / 255.0)};

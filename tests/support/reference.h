@@ -21,22 +21,34 @@ inline double rect_solid_angle(double x0, double x1, double z0, double z1, doubl
   return f(x1, z1) - f(x0, z1) - f(x1, z0) + f(x0, z0);
 }
 
+// Traces `scene` and renders its camera `width` pixels wide with `spp` samples.
+inline Film render_scene(const Scene& scene, int width, int spp, const TraceOptions& trace = {}) {
+  const LightTransport t = trace_lights(scene, trace);
+  const FootprintIndex index(t.footprints, scene.triangles);
+  RenderOptions options;
+  options.width = width;
+  options.spp = spp;
+  return render_camera(scene, index, options);
+}
+
 struct ReferenceRun {
   LightTransport transport;
   FilmDifference difference;
 };
 
-// Renders data/refs/<name>.gltf at 320 pixels wide with the default options and
-// compares it with <name>.exr (or `reference`) over <name>_mask.png, by the
-// rule of shared/README.md.
-inline ReferenceRun render_against_reference(const std::string& name, const std::string& reference = {}) {
+// Renders data/refs/<name>.gltf at 320 pixels wide (with the default options
+// unless given) and compares it with <name>.exr (or `reference`) over
+// <name>_mask.png, by the rule of shared/README.md.
+inline ReferenceRun render_against_reference(const std::string& name, const std::string& reference = {},
+                                             const TraceOptions& trace = {}, int spp = RenderOptions{}.spp) {
   const std::string base = data_dir() + "/refs/" + name;
   const Scene scene = load_gltf(base + ".gltf");
   ReferenceRun run;
-  run.transport = trace_lights(scene);
+  run.transport = trace_lights(scene, trace);
   const FootprintIndex index(run.transport.footprints, scene.triangles);
   RenderOptions ro;
   ro.width = 320;
+  ro.spp = spp;
   const Film ours = render_camera(scene, index, ro);
   const Film ref = read_exr(reference.empty() ? base + ".exr" : reference);
   int w, h;
