@@ -51,6 +51,10 @@ bad_input(bad_light_units "light-units" ${PROJECT_SOURCE_DIR}/data/refs/s1_plane
 bad_input(bad_width "width" ${PROJECT_SOURCE_DIR}/data/refs/s1_plane_point.gltf -o ${OUT} --width abc)
 bad_input(zero_spp "spp" ${PROJECT_SOURCE_DIR}/data/refs/s1_plane_point.gltf -o ${OUT} --spp 0)
 bad_input(missing_output "output" ${PROJECT_SOURCE_DIR}/data/refs/s1_plane_point.gltf)
+bad_input(bad_attenuation "materials\\[0\\]: KHR_materials_volume.attenuationColor must be numbers in \\[0, 1\\]" ${BAD}/bad_attenuation.gltf -o ${OUT})
+bad_input(negative_dispersion "materials\\[0\\]: KHR_materials_dispersion.dispersion must be a finite number >= 0" ${BAD}/negative_dispersion.gltf -o ${OUT})
+bad_input(too_few_bands "spectral" ${PROJECT_SOURCE_DIR}/data/refs/s1_plane_point.gltf -o ${OUT} --spectral 2)
+bad_input(rgb_and_spectral "excludes" ${PROJECT_SOURCE_DIR}/data/refs/s1_plane_point.gltf -o ${OUT} --rgb --spectral 8)
 bad_input(unwritable_output "cannot write" ${PROJECT_SOURCE_DIR}/data/refs/s1_plane_point.gltf -o /nonexistent/dir/x.exr)
 
 # The installed package works for a program outside the tree.
