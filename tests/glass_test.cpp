@@ -96,15 +96,21 @@ TEST(Glass, ThinSheetTransmitsUndeviated) {
   EXPECT_NEAR(floor_loss(MaterialKind::Glass, false, flux), 1.0 - passes, 1e-6);
 }
 
-// The faceted glass sphere against the independent reference. Issue 3 asks for
-// rel_rmse <= 3%; this guards the level reached so far (see the README).
+// Issue 3, test 1: the faceted glass sphere against the independent reference,
+// rel_rmse <= 3% and |rel_bias| <= 1%. Its caustic's focus (35 times the mean
+// radiance) needs more than the defaults, which are tuned for speed (4.6% at
+// 16 spp): pieces subdivided twice to the tolerance, beams kept down to 1e-8
+// of the light, and 64 samples per pixel across the focus's steep gradients.
 TEST(Glass, GlassSphereCausticAgainstReference) {
-  const auto run = render_against_reference("s2_glass_sphere");
+  TraceOptions accurate;
+  accurate.max_fragment_subdivision = 2;
+  accurate.min_flux = 1e-8;
+  const auto run = render_against_reference("s2_glass_sphere", {}, accurate, 64);
   const FilmDifference& d = run.difference;
   testing::print_difference("glass_sphere", d, 0.0127);
   EXPECT_GT(run.transport.stats.refracted, 1000u);
   EXPECT_LE(run.transport.ledger.total().rel_imbalance(), 1e-12);
-  EXPECT_LE(d.rel_rmse, 0.05);
+  EXPECT_LE(d.rel_rmse, 0.03);
   EXPECT_LE(std::abs(d.rel_bias), 0.01);
 }
 
