@@ -20,7 +20,6 @@ namespace frustra {
 using Spectrum = glm::dvec3;
 
 inline double sum(const Spectrum& s) { return s.x + s.y + s.z; }
-inline constexpr int kBandCount = 3;  // channels of a Spectrum
 
 struct Bands {
   std::vector<double> wavelength;  // nm: where each band's ior is taken
