@@ -160,5 +160,36 @@ TEST(Loader, GarbageNeverCrashes) {
   }
 }
 
+// The volume's attenuation, the tiles' texture and the sun of the pool scene
+// are read as written (data/make_scenes.py), and --glass solid reaches the
+// materials themselves.
+TEST(Loader, VolumeTextureAndDirectionalLight) {
+  const Scene s = load_gltf(data_dir() + "/scenes/pool_caustics.gltf");
+  const Material* water = nullptr;
+  for (const Material& m : s.materials)
+    if (m.name == "water") water = &m;
+  ASSERT_NE(water, nullptr);
+  EXPECT_EQ(water->kind, MaterialKind::Glass);
+  EXPECT_FALSE(water->thin_walled);
+  EXPECT_EQ(water->attenuation_color, Spectrum(0.7, 0.9, 0.93));
+  EXPECT_EQ(water->attenuation_distance, 1.5);
+  EXPECT_NEAR(water->ior, 1.33, 1e-15);
+  ASSERT_EQ(s.textures.size(), 1u);
+  EXPECT_TRUE(s.textures[0].nearest);
+  EXPECT_EQ(s.textures[0].width, 2);
+  ASSERT_EQ(s.lights.size(), 1u);
+  EXPECT_EQ(s.lights[0].kind, LightKind::Directional);
+  EXPECT_NEAR(glm::length(s.lights[0].direction - glm::normalize(Vec3(0.3, -1.0, 0.2))), 0.0, 1e-7);
+  const Scene thin = load_gltf(data_dir() + "/loader/materials.gltf");
+  LoadOptions solid;
+  solid.solid_glass = true;
+  const Scene made_solid = load_gltf(data_dir() + "/loader/materials.gltf", solid);
+  int thin_sheets = 0, thin_after = 0;
+  for (const Material& m : thin.materials) thin_sheets += m.kind == MaterialKind::Glass && m.thin_walled;
+  for (const Material& m : made_solid.materials) thin_after += m.kind == MaterialKind::Glass && m.thin_walled;
+  EXPECT_GT(thin_sheets, 0);
+  EXPECT_EQ(thin_after, 0);
+}
+
 }  // namespace
 }  // namespace frustra
