@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # From a fresh clone: install what is missing, build, and run the whole suite
 # with ctest; then build it again with clang under AddressSanitizer and
-# UndefinedBehaviorSanitizer and run it there too (any report fails the run).
+# UndefinedBehaviorSanitizer and run it there too (any report fails the run);
+# then run every libFuzzer target for 60 s on its seed corpus (fuzz/run.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/deps.sh
@@ -17,4 +18,8 @@ if [ "${FRUSTRA_SKIP_SANITIZERS:-0}" != 1 ]; then
   cmake --build build-asan -j "$jobs"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
     ctest --test-dir build-asan -j "$jobs" --output-on-failure -E '^package\.'
+fi
+
+if [ "${FRUSTRA_SKIP_FUZZ:-0}" != 1 ]; then
+  bash fuzz/run.sh "${FRUSTRA_FUZZ_SECONDS:-60}"
 fi

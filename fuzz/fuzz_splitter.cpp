@@ -1,0 +1,87 @@
+// libFuzzer target: the beam splitter on a beam and up to eight triangles whose
+// coordinates the bytes pick from a coarse grid (half units in [-2, 2], and
+// the apex above them), so that coplanar, collinear, coincident and touching
+// configurations are the common case. The apex may be at infinity, and the
+// beam may have a near plane. Checks: every vertex finite, and the fragments
+// plus the escaped part add up to the beam's measure (the partition), to 1e-9.
+#include "frustra/splitter.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <vector>
+
+namespace {
+
+using namespace frustra;
+
+struct Bytes {
+  const std::uint8_t* p;
+  std::size_t n, i = 0;
+  int next() { return i < n ? p[i++] : 0; }
+  double coord() { return (next() % 9 - 4) * 0.5; }
+  Vec3 point(double lift = 0.0) { return {coord(), coord() + lift, coord()}; }
+};
+
+// Smallest angle of the triangle abc (radians).
+double min_angle(const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 p[3] = {a, b, c};
+  double m = kPi;
+  for (int i = 0; i < 3; ++i) {
+    const Vec3 u = p[(i + 1) % 3] - p[i], v = p[(i + 2) % 3] - p[i];
+    const double lu = glm::length(u), lv = glm::length(v);
+    if (lu == 0.0 || lv == 0.0) return 0.0;
+    m = std::min(m, std::acos(std::clamp(glm::dot(u, v) / (lu * lv), -1.0, 1.0)));
+  }
+  return m;
+}
+
+bool finite(const ConvexPolygon& poly) {
+  for (const Vec3& v : poly.v)
+    if (!std::isfinite(v.x + v.y + v.z)) return false;
+  return true;
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  Bytes in{data, size};
+  const int flags = in.next();
+  Beam beam;
+  const Vec3 origin = in.point(4.0);
+  beam.apex = (flags & 1) ? Apex::infinite(glm::normalize(Vec3(in.coord(), -4.0, in.coord()))) : Apex(origin);
+  for (int k = 0; k < 3; ++k) beam.corners.push_back(origin + Vec3(in.coord(), -2.0, in.coord()));
+  // Beams as frustra makes them are not needles: rounding alone unbalances a
+  // needle's partition (see the splitter tests).
+  if (min_angle(beam.corners[0], beam.corners[1], beam.corners[2]) < 0.1) return 0;
+  const Sign s = orient3d(beam.apex, beam.corners[0], beam.corners[1], beam.corners[2]);
+  if (s == Sign::Zero) return 0;
+  if (s == Sign::Negative) std::swap(beam.corners[1], beam.corners[2]);
+  if (flags & 2) {
+    PointPlane near{in.point(), in.point(), in.point()};
+    if (collinear(near.a.p, near.b, near.c) || near.side(beam.apex) == Sign::Zero) return 0;
+    if (near.side(beam.apex) == Sign::Positive) near = near.flipped();
+    beam.near = near;
+  }
+  std::vector<Triangle> tris;
+  while (tris.size() < 8 && in.i + 9 <= in.n) {
+    Triangle t{{in.point(), in.point(), in.point()}};
+    if (!collinear(t.v[0], t.v[1], t.v[2])) tris.push_back(t);
+  }
+  std::vector<int> ids(tris.size());
+  for (std::size_t k = 0; k < ids.size(); ++k) ids[k] = int(k);
+  const SplitResult r = split_beam(tris, ids, beam);
+  double total = 0.0;
+  for (const Fragment& f : r.fragments) {
+    if (!finite(f.polygon)) std::abort();
+    total += beam_measure(f.polygon, beam.apex);
+  }
+  for (const ConvexPolygon& e : r.escaped) {
+    if (!finite(e)) std::abort();
+    total += beam_measure(e, beam.apex);
+  }
+  const double want = beam_measure(beam.base(), beam.apex);
+  if (!(std::abs(total - want) <= 1e-9 * want)) std::abort();
+  return 0;
+}
