@@ -2,6 +2,7 @@
 // where frustra is exact without any fitting (mirrors and flat refractions keep
 // it parallel), so these checks are analytic to rounding.
 #include "frustra/lights.h"
+#include "frustra/optics.h"
 #include "frustra/renderer.h"
 #include "frustra/tracer.h"
 #include "support/reference.h"
@@ -154,6 +155,47 @@ TEST(Directional, RightAnglePrismReflectsTotally) {
   EXPECT_NEAR(wall, E * top_area * (1 - r) * (1 - r) / (1 - r * r), 1e-12);
   EXPECT_LE(t.ledger.total().rel_imbalance(), 1e-12);
   EXPECT_GT(t.stats.refracted, 0u);
+}
+
+// A flat glass surface of 7,200 triangles over a floor, in sunlight: the
+// primary beam is quartered many times against it, and the fragments its
+// quarters cut from the surface must carry their light on, however small
+// (judged as part of the unquartered beam). The floor under the surface is
+// then lit evenly, E (1 - R) cos, with no holes.
+TEST(Directional, FinelyTessellatedWaterLeavesNoHoles) {
+  Scene s;
+  const int white = add_material(s, Spectrum(0.8));
+  add_quad(s, {-1.5, 0, -1.5}, {-1.5, 0, 1.5}, {1.5, 0, 1.5}, {1.5, 0, -1.5}, white);
+  const int water = add_material(s, Spectrum(1.0), MaterialKind::Glass);
+  s.materials[water].ior = 1.33;
+  s.materials[water].thin_walled = false;
+  // A wide deck around it makes the light's flux large against each water
+  // triangle's, so that slivers of quarters fall under the threshold.
+  add_quad(s, {-5, 0.6, -5}, {-5, 0.6, -1.5}, {5, 0.6, -1.5}, {5, 0.6, -5}, white);
+  add_quad(s, {-5, 0.6, 1.5}, {-5, 0.6, 5}, {5, 0.6, 5}, {5, 0.6, 1.5}, white);
+  const int n = 60;
+  auto at = [&](int i) { return -1.5 + 3.0 * i / n; };
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < n; ++k)
+      add_quad(s, {at(i), 0.6, at(k)}, {at(i), 0.6, at(k + 1)}, {at(i + 1), 0.6, at(k + 1)}, {at(i + 1), 0.6, at(k)},
+               water);
+  const Vec3 sun = glm::normalize(Vec3(0.3, -1.0, 0.2));
+  add_directional_light(s, sun, Spectrum(1.0));
+  s.finalise();
+  const LightTransport t = trace_lights(s);
+  EXPECT_GT(t.stats.subdivided, 100u);
+  const FootprintIndex index(t.footprints, s.triangles);
+  const double cos_i = -sun.y, r = fresnel_dielectric(cos_i, 1.0, 1.33);
+  // Parallel light keeps its flux per cross-section through a flat interface:
+  // on the floor, E (1 - R) times the incident cosine.
+  const double want = (1 - r) * cos_i;
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> u(-0.8, 0.8);
+  for (int k = 0; k < 4000; ++k) {
+    const Vec3 x(u(rng), 0.0, u(rng));
+    const int tri = x.z >= x.x ? 0 : 1;  // the floor's two triangles (the deck's are 2-5)
+    ASSERT_NEAR(index.irradiance(s, tri, x, true).x, want, 1e-9) << "at " << x.x << ", " << x.z;
+  }
 }
 
 }  // namespace

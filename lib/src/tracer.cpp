@@ -55,10 +55,12 @@ struct BeamResult {
 // at the same midpoint, so their children still share sides bit for bit.
 std::vector<Beam> subdivide(const Beam& beam) {
   std::vector<Beam> children;
+  const double whole = beam_measure(beam.base(), beam.apex);
   for (ConvexPolygon& piece : subdivide(beam.base())) {
     Beam c = beam;
     c.corners = std::move(piece.v);
     c.subdivision = beam.subdivision + 1;
+    if (whole > 0.0) c.share = beam.share * beam_measure(c.base(), c.apex) / whole;
     children.push_back(std::move(c));
   }
   return children;
@@ -154,11 +156,13 @@ class LightPass {
   // Whether a child carrying `kept` may be traced; if not it ends here, booked
   // as culled (below the flux threshold) or truncated (beyond the depth cap).
   // `whole` is the fraction of its fragment's flux that the child's piece
-  // holds (cut for accuracy, or into wavelength bands): the child is judged
-  // as the uncut fragment would be. Its own children are judged on their own
-  // flux: that is what bounds the tree.
+  // holds (cut for accuracy, or into wavelength bands), and the parent's share
+  // of the beam it was quartered from: the child is judged as the uncut
+  // fragment of the unquartered beam would be. Its own children are judged on
+  // their own flux: that is what bounds the tree.
   bool admit(const Beam& parent, const Spectrum& kept, double whole, BeamResult& out) const {
-    if (magnitude(kept) == 0.0 || magnitude(kept) < whole * options_.min_flux * light_flux_[parent.light]) {
+    if (magnitude(kept) == 0.0 ||
+        magnitude(kept) < parent.share * whole * options_.min_flux * light_flux_[parent.light]) {
       out.ledger.culled += kept;
       ++out.stats.culled;
       return false;

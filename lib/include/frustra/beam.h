@@ -49,6 +49,10 @@ struct Beam {
   std::int64_t parent = -1;
   int generation = 0;   // depth in the beam tree (primary = 0)
   int subdivision = 0;  // times the beam was quartered to limit its candidates
+  // The fraction of the unquartered beam this quarter covers: its fragments
+  // are judged by the flux threshold as parts of that beam (quartering bounds
+  // work; it must not cull light). Its children start again at 1.
+  double share = 1.0;
   BeamKind kind = BeamKind::Primary;
 
   std::size_t sides() const { return corners.size(); }
