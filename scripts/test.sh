@@ -2,7 +2,8 @@
 # From a fresh clone: install what is missing, build, and run the whole suite
 # with ctest; then build it again with clang under AddressSanitizer and
 # UndefinedBehaviorSanitizer and run it there too (any report fails the run);
-# then run every libFuzzer target for 60 s on its seed corpus (fuzz/run.sh).
+# then run every libFuzzer target for about 60 s (a fixed number of inputs and
+# a fixed seed, so the run is the same on any machine) on its seed corpus.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/deps.sh
@@ -21,5 +22,5 @@ if [ "${FRUSTRA_SKIP_SANITIZERS:-0}" != 1 ]; then
 fi
 
 if [ "${FRUSTRA_SKIP_FUZZ:-0}" != 1 ]; then
-  bash fuzz/run.sh "${FRUSTRA_FUZZ_SECONDS:-60}"
+  bash fuzz/run.sh "${FRUSTRA_FUZZ_SECONDS:-60}" fixed
 fi

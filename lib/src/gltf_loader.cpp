@@ -14,6 +14,7 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <functional>
@@ -479,7 +480,11 @@ void Loader::visit(int node, const Mat4& parent, std::vector<int>& path) {
   if (it != n.extensions.end() && it->second.Has("light")) {
     const tinygltf::Value& v = it->second.Get("light");
     if (!v.IsNumber()) fail(at("nodes", node), "KHR_lights_punctual.light is not an index");
-    instance_light(int(v.GetNumberAsDouble()), world, node);
+    // Any JSON number may come here: only an integer in int's range is cast.
+    const double index = v.GetNumberAsDouble();
+    if (!(index >= -1.0 && index <= double(std::numeric_limits<int>::max())) || index != std::floor(index))
+      fail(at("nodes", node), "KHR_lights_punctual.light " + std::to_string(index) + " is not a light index");
+    instance_light(int(index), world, node);
   }
   path.push_back(node);
   for (int child : n.children) visit(child, world, path);
@@ -569,6 +574,8 @@ void Loader::load_mesh(int mesh, const Mat4& world, int node) {
       if (comps != 1) fail(element + ".indices", "must be SCALAR");
       idx.resize(n);
       for (std::size_t i = 0; i < n; ++i) {
+        // Signed component types can hold negative values (glTF forbids them for indices).
+        if (raw[i] < 0.0) fail(element, "index " + std::to_string(std::int64_t(raw[i])) + " is negative");
         if (raw[i] >= double(nverts))
           fail(element, "index " + std::to_string(std::size_t(raw[i])) + " out of range (" +
                             std::to_string(nverts) + " vertices)");
@@ -699,6 +706,40 @@ std::string read_file(const std::string& path) {
   return os.str();
 }
 
+// File access for external buffers and images, instead of tinygltf's own: its
+// path expansion runs wordexp on names from the file, and its reader trusts
+// the size a stream reports (a directory or a device reads as 2^63 bytes).
+// Only regular files are read, up to kMaxExternalFileBytes.
+constexpr std::uintmax_t kMaxExternalFileBytes = std::uintmax_t(4) << 30;
+
+bool regular_file(const std::string& path, void*) {
+  std::error_code ec;
+  return std::filesystem::is_regular_file(path, ec);
+}
+
+std::string same_path(const std::string& path, void*) { return path; }
+
+bool read_regular_file(std::vector<unsigned char>* out, std::string* err, const std::string& path, void*) {
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec || !std::filesystem::is_regular_file(path, ec) || size > kMaxExternalFileBytes) {
+    if (err) *err += "cannot read '" + path + "' (not a regular file, or larger than 4 GiB)\n";
+    return false;
+  }
+  std::ifstream in(path, std::ios::binary);
+  out->resize(std::size_t(size));
+  if (!in || !in.read(reinterpret_cast<char*>(out->data()), std::streamsize(size))) {
+    if (err) *err += "cannot read '" + path + "'\n";
+    return false;
+  }
+  return true;
+}
+
+bool refuse_write(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
+  if (err) *err += "frustra does not write glTF files\n";
+  return false;
+}
+
 }  // namespace
 
 Scene load_gltf_from_memory(const std::string& bytes, const std::string& name,
@@ -706,6 +747,7 @@ Scene load_gltf_from_memory(const std::string& bytes, const std::string& name,
   tinygltf::TinyGLTF parser;
   DecodedImages images;
   parser.SetImageLoader(decode_gltf_image, &images);
+  parser.SetFsCallbacks({regular_file, same_path, read_regular_file, refuse_write, nullptr});
   tinygltf::Model model;
   std::string err, warn;
   bool ok;
