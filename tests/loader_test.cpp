@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <sstream>
+
 #include <algorithm>
 #include <random>
 
@@ -158,6 +161,25 @@ TEST(Loader, GarbageNeverCrashes) {
     } catch (const SceneError&) {
     }
   }
+}
+
+// Found by the loader fuzzer: a light index far outside int's range, and an
+// external URI naming a directory (tinygltf's reader asked for 2^63 bytes).
+TEST(Loader, FuzzerFindingsAreErrors) {
+  std::ifstream in(data_dir() + "/bad/valid_minimal.gltf");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string good = ss.str();
+  std::string huge = good;
+  const std::size_t at = huge.find("\"light\": 0");
+  ASSERT_NE(at, std::string::npos);
+  huge.replace(at, 10, "\"light\": 8.9e56");
+  EXPECT_THROW(load_gltf_from_memory(huge, "huge_light.gltf", "."), SceneError);
+  std::string dir = good;
+  const std::size_t uri = dir.find("\"uri\": \"");
+  ASSERT_NE(uri, std::string::npos);
+  dir.replace(uri, 8, "\"uri\": \"./\", \"x\": \"");
+  EXPECT_THROW(load_gltf_from_memory(dir, "directory_uri.gltf", data_dir()), SceneError);
 }
 
 // The volume's attenuation, the tiles' texture and the sun of the pool scene
