@@ -4,6 +4,7 @@
 // may sit on a surface. Checks: the ledger balances to 1e-9 and no number in
 // it or in any footprint is NaN or infinite.
 #include "frustra/tracer.h"
+#include "grid_bytes.h"
 
 #include <cmath>
 #include <cstdint>
@@ -13,20 +14,12 @@ namespace {
 
 using namespace frustra;
 
-struct Bytes {
-  const std::uint8_t* p;
-  std::size_t n, i = 0;
-  int next() { return i < n ? p[i++] : 0; }
-  double coord() { return (next() % 9 - 4) * 0.5; }
-  Vec3 point() { return {coord(), coord(), coord()}; }
-};
-
 bool finite(const Spectrum& s) { return std::isfinite(s.x + s.y + s.z); }
 
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  Bytes in{data, size};
+  fuzz::GridBytes in{data, size};
   Scene scene;
   const MaterialKind kinds[4] = {MaterialKind::Diffuse, MaterialKind::Mirror, MaterialKind::Glass, MaterialKind::Glass};
   for (int k = 0; k < 8; ++k) {

@@ -5,6 +5,7 @@
 // beam may have a near plane. Checks: every vertex finite, and the fragments
 // plus the escaped part add up to the beam's measure (the partition), to 1e-9.
 #include "frustra/splitter.h"
+#include "grid_bytes.h"
 
 #include <algorithm>
 #include <cmath>
@@ -15,14 +16,6 @@
 namespace {
 
 using namespace frustra;
-
-struct Bytes {
-  const std::uint8_t* p;
-  std::size_t n, i = 0;
-  int next() { return i < n ? p[i++] : 0; }
-  double coord() { return (next() % 9 - 4) * 0.5; }
-  Vec3 point(double lift = 0.0) { return {coord(), coord() + lift, coord()}; }
-};
 
 // Smallest angle of the triangle abc (radians).
 double min_angle(const Vec3& a, const Vec3& b, const Vec3& c) {
@@ -46,7 +39,7 @@ bool finite(const ConvexPolygon& poly) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  Bytes in{data, size};
+  fuzz::GridBytes in{data, size};
   const int flags = in.next();
   Beam beam;
   const Vec3 origin = in.point(4.0);
