@@ -402,14 +402,15 @@ class LightPass {
     const Triangle& tri = scene_.triangles[frag.triangle];
     const Material& mat = scene_.materials[tri.material];
     const bool deposits = mat.kind == MaterialKind::Diffuse && (frag.front || mat.double_sided);
-    Spectrum left(0.0), whole(0.0);
+    Spectrum left(0.0), arrived(0.0);
     for (const auto& [piece, t] : pieces) {
       const Spectrum f = flux_through(beam, piece) * scale;
-      whole += f;
+      arrived += f;
       left += f * t;
     }
     // The pieces' fluxes add up to the fragment's to rounding: book exactly it.
-    for (int c = 0; c < 3; ++c) left[c] = whole[c] > 0.0 ? left[c] * flux[c] / whole[c] : 0.0;
+    // (A band's channel may be negative, so test for zero, not for > 0.)
+    for (int c = 0; c < 3; ++c) left[c] = arrived[c] != 0.0 ? left[c] * flux[c] / arrived[c] : 0.0;
     out.ledger.absorbed += flux - left;
     double ended = sum(flux - left);
     if (deposits) return ended + book_fragment(beam, frag, left, scale, 1.0, out, children, current);
