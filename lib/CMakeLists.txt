@@ -17,7 +17,9 @@ add_library(frustra SHARED
   src/optics.cpp
   src/spectrum.cpp
   src/texture.cpp
+  src/kernel.cpp
   src/splitter.cpp
+  src/splitter_exact.cpp
   src/ledger.cpp
   src/footprints.cpp
   src/tracer.cpp

@@ -1,40 +1,12 @@
 #include "frustra/polygon.h"
 
+#include "convex_split.h"
+#include "rounded_geometry.h"
+
 #include <algorithm>
 #include <cmath>
 
 namespace frustra {
-namespace {
-
-// The point where segment (p, q) crosses `plane`, built the same way whichever
-// order p and q come in: sort them, then interpolate by the signed distances of
-// the plane's double normal. Rounded, as every construction here is; the
-// decision that the edge crosses was exact.
-Vec3 crossing(Vec3 p, Vec3 q, const PointPlane& plane) {
-  if (lex_less(q, p)) std::swap(p, q);
-  // A plane through an apex at infinity contains the travel direction t; it is
-  // measured from the lesser of b and c, so that the plane and its flip (a
-  // neighbouring beam's side) give negated distances, bit for bit.
-  Vec3 o = plane.a.p, n;
-  if (plane.a.at_infinity) {
-    const bool swapped = lex_less(plane.c, plane.b);
-    o = swapped ? plane.c : plane.b;
-    n = glm::cross(plane.a.p, (swapped ? plane.b : plane.c) - o);
-    if (swapped) n = -n;
-  } else {
-    n = glm::cross(plane.b - o, plane.c - o);
-  }
-  const double dp = glm::dot(n, p - o);
-  const double dq = glm::dot(n, q - o);
-  const double t = dp / (dp - dq);
-  // The exact decision says the crossing lies strictly inside the segment; keep
-  // the rounded parameter inside too.
-  if (!(t > 0.0)) return p;
-  if (!(t < 1.0)) return q;
-  return p + (q - p) * t;
-}
-
-}  // namespace
 
 Bounds3 ConvexPolygon::bounds() const {
   Bounds3 b;
@@ -50,38 +22,7 @@ Vec3 ConvexPolygon::centroid() const {
 
 void split(const ConvexPolygon& poly, const PointPlane& plane, ConvexPolygon* positive,
            ConvexPolygon* negative) {
-  const std::size_t n = poly.v.size();
-  if (positive) positive->v.clear();
-  if (negative) negative->v.clear();
-  if (n == 0) return;
-  std::vector<Sign> side(n);
-  bool any_pos = false, any_neg = false;
-  for (std::size_t i = 0; i < n; ++i) {
-    side[i] = plane.side(poly.v[i]);
-    any_pos |= side[i] == Sign::Positive;
-    any_neg |= side[i] == Sign::Negative;
-  }
-  // Wholly on one side (vertices on the plane do not cut it).
-  if (!any_neg) {
-    if (positive) *positive = poly;
-    return;
-  }
-  if (!any_pos) {
-    if (negative) *negative = poly;
-    return;
-  }
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t j = (i + 1) % n;
-    const Vec3& p = poly.v[i];
-    if (side[i] != Sign::Negative && positive) positive->v.push_back(p);
-    if (side[i] != Sign::Positive && negative) negative->v.push_back(p);
-    if ((side[i] == Sign::Positive && side[j] == Sign::Negative) ||
-        (side[i] == Sign::Negative && side[j] == Sign::Positive)) {
-      const Vec3 x = crossing(p, poly.v[j], plane);
-      if (positive) positive->v.push_back(x);
-      if (negative) negative->v.push_back(x);
-    }
-  }
+  split_polygon<RoundedGeometry>(poly, plane, positive, negative);
 }
 
 ConvexPolygon clip(const ConvexPolygon& poly, const PointPlane& plane) {
@@ -91,23 +32,7 @@ ConvexPolygon clip(const ConvexPolygon& poly, const PointPlane& plane) {
 }
 
 void normalise_against(ConvexPolygon& poly, const Apex& apex) {
-  auto& v = poly.v;
-  // Removing a vertex can make its neighbours' corner degenerate in turn, so
-  // sweep until a pass removes nothing.
-  for (bool changed = true; changed && v.size() >= 3;) {
-    changed = false;
-    for (std::size_t i = 0; i < v.size() && v.size() >= 3;) {
-      const Vec3& prev = v[(i + v.size() - 1) % v.size()];
-      const Vec3& next = v[(i + 1) % v.size()];
-      if (v[i] == prev || orient3d(apex, prev, v[i], next) != Sign::Positive) {
-        v.erase(v.begin() + std::ptrdiff_t(i));
-        changed = true;
-      } else {
-        ++i;
-      }
-    }
-  }
-  if (v.size() < 3) v.clear();
+  normalise_polygon<RoundedGeometry>(poly, apex);
 }
 
 void orient_positive(ConvexPolygon& poly, const Apex& apex) {

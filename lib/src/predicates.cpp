@@ -1,10 +1,13 @@
-// The only translation unit that includes CGAL's kernel. A static floating-point
-// filter (Shewchuk's error bounds for orient2d/orient3d, "Adaptive Precision
-// Floating-Point Arithmetic and Fast Robust Geometric Predicates", 1997) answers
-// the easy cases inline; whatever it cannot certify goes to CGAL's Epick
-// predicate, which is exact. The filter failures are counted: they mark the
-// degenerate and near-degenerate configurations of a scene.
+// The predicates on double points. A static floating-point filter (Shewchuk's
+// error bounds for orient2d/orient3d, "Adaptive Precision Floating-Point
+// Arithmetic and Fast Robust Geometric Predicates", 1997) answers the easy cases
+// inline; whatever it cannot certify goes to CGAL's Epick predicate, which is
+// exact. The filter failures are counted: they mark the degenerate and
+// near-degenerate configurations of a scene. Under the Double kernel (see
+// kernel.h) the rounded determinant's sign is taken as it is.
 #include "frustra/predicates.h"
+
+#include "frustra/kernel.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Exact_rational.h>
@@ -33,6 +36,11 @@ Sign counted(Sign s) {
   return s;
 }
 
+// The sign of a rounded value, as the Double kernel takes it (NaN: zero).
+Sign naive_sign(double x) { return counted(x > 0.0 ? Sign::Positive : x < 0.0 ? Sign::Negative : Sign::Zero); }
+
+bool naive() { return active_kernel() == Kernel::Double; }
+
 }  // namespace
 
 PredicateStats& predicate_stats() {
@@ -53,6 +61,7 @@ Sign orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   const double permanent = (std::abs(bdxcdy) + std::abs(cdxbdy)) * std::abs(adz) +
                            (std::abs(cdxady) + std::abs(adxcdy)) * std::abs(bdz) +
                            (std::abs(adxbdy) + std::abs(bdxady)) * std::abs(cdz);
+  if (naive()) return naive_sign(-det);
   const double bound = kO3dBound * permanent;
   if (std::isfinite(det) && permanent > kUnderflowGuard) {
     if (det > bound) return Sign::Negative;
@@ -78,6 +87,7 @@ NT det_at_infinity(const Vec3& t, const Vec3& b, const Vec3& c, const Vec3& d) {
 Sign orient3d(const Apex& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   if (!a.at_infinity) return orient3d(a.p, b, c, d);
   ++predicate_stats().calls;
+  if (naive()) return naive_sign(det_at_infinity<double>(a.p, b, c, d));
   {
     // Interval arithmetic certifies the sign in all but near-degenerate cases.
     CGAL::Protect_FPU_rounding<true> rounding;
@@ -95,6 +105,7 @@ Sign orient2d(double ax, double ay, double bx, double by, double cx, double cy) 
   const double detleft = (ax - cx) * (by - cy);
   const double detright = (ay - cy) * (bx - cx);
   const double det = detleft - detright;
+  if (naive()) return naive_sign(det);
   const double bound = kO2dBound * (std::abs(detleft) + std::abs(detright));
   if (std::isfinite(det) && std::abs(detleft) + std::abs(detright) > kUnderflowGuard) {
     if (det > bound) return Sign::Positive;
@@ -107,6 +118,7 @@ Sign orient2d(double ax, double ay, double bx, double by, double cx, double cy) 
 
 bool collinear(const Vec3& a, const Vec3& b, const Vec3& c) {
   ++predicate_stats().calls;
+  if (naive()) return glm::cross(b - a, c - a) == Vec3(0.0);
   return CGAL::collinear(K::Point_3(a.x, a.y, a.z), K::Point_3(b.x, b.y, b.z),
                          K::Point_3(c.x, c.y, c.z));
 }

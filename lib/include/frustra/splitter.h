@@ -3,15 +3,19 @@
 // The result partitions the beam exactly: convex fragments of triangles, each
 // the part of its triangle first seen from the apex inside the beam, mutually
 // non-overlapping, and the escaped part of the beam that meets nothing. Every
-// topological decision (sides of planes, depth order, emptiness) is an exact
-// predicate on stored points; only the new vertices are rounded.
+// topological decision (sides of planes, depth order, emptiness) is a predicate
+// on stored points, exact unless the Double kernel is in force (kernel.h); the
+// new vertices are rounded, or under the Exact kernel built exactly and rounded
+// only when handed back.
 #pragma once
 
 #include "frustra/beam.h"
 #include "frustra/polygon.h"
 #include "frustra/triangle.h"
 
+#include <optional>
 #include <span>
+#include <string>
 #include <vector>
 
 namespace frustra {
@@ -34,8 +38,22 @@ struct SplitResult {
 void beam_candidates(std::span<const Triangle> triangles, const Bvh& bvh, const Beam& beam,
                      std::vector<int>& out);
 
-// Splits `beam` against the candidate triangles `candidates` of `triangles`.
+// Splits `beam` against the candidate triangles `candidates` of `triangles`,
+// with the kernel in force on this thread.
 SplitResult split_beam(std::span<const Triangle> triangles, std::span<const int> candidates,
                        const Beam& beam);
+
+// The same with exact constructions throughout (what split_beam does under the
+// Exact kernel).
+SplitResult split_beam_exact(std::span<const Triangle> triangles, std::span<const int> candidates,
+                             const Beam& beam);
+
+// A referee for tests and fuzzing: splits with exact constructions and checks,
+// exactly and before any rounding, that the parts (fragments, then escaped
+// pieces) tile the beam without overlap: each lies inside the beam, and no
+// direction lies inside two of them. Returns what is wrong (naming the parts by
+// index), or nothing. The measures adding up is the caller's to check.
+std::optional<std::string> exact_partition_defect(std::span<const Triangle> triangles,
+                                                  std::span<const int> candidates, const Beam& beam);
 
 }  // namespace frustra

@@ -1,0 +1,46 @@
+// The geometric kernel: how exactly frustra decides and constructs.
+//
+//   Double    plain double-precision predicates (the sign of a rounded
+//             determinant). Naive and inconsistent near degeneracies; kept only
+//             to show what the other two are for.
+//   Filtered  exact predicates behind a floating-point filter (the default):
+//             every decision is exact for the stored doubles; the splitter's new
+//             vertices are rounded.
+//   Exact     the same predicates, and the splitter also builds its geometry
+//             exactly (CGAL's Epeck: lazy exact numbers), rounding only the
+//             fragments it hands back.
+//
+// The kernel is a per-thread setting read by the predicates (predicates.h) and
+// the splitter (splitter.h); nothing else looks at it. Predicates are free
+// functions called deep inside geometry code, so it is not passed down: the
+// entry points of a pass (each of its parallel tasks) install it with a
+// KernelScope from their options.
+#pragma once
+
+#include <optional>
+#include <string_view>
+
+namespace frustra {
+
+enum class Kernel { Double, Filtered, Exact };
+
+const char* to_string(Kernel kernel);
+// "double", "filtered" or "exact".
+std::optional<Kernel> parse_kernel(std::string_view name);
+
+// The kernel in force on this thread (Filtered unless a scope says otherwise).
+Kernel active_kernel();
+
+// Installs a kernel on this thread for its lifetime, restoring the previous one.
+class KernelScope {
+ public:
+  explicit KernelScope(Kernel kernel);
+  ~KernelScope();
+  KernelScope(const KernelScope&) = delete;
+  KernelScope& operator=(const KernelScope&) = delete;
+
+ private:
+  Kernel previous_;
+};
+
+}  // namespace frustra
