@@ -4,3 +4,8 @@ add_executable(frustra-render frustra_render.cpp progress.cpp)
 target_link_libraries(frustra-render PRIVATE frustra::frustra CLI11::CLI11)
 target_compile_options(frustra-render PRIVATE -Wall -Wextra)
 install(TARGETS frustra-render RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+add_executable(frustra-fuzzgen frustra_fuzzgen.cpp)
+target_link_libraries(frustra-fuzzgen PRIVATE frustra::frustra CLI11::CLI11)
+target_compile_options(frustra-fuzzgen PRIVATE -Wall -Wextra)
+install(TARGETS frustra-fuzzgen RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -5,6 +5,7 @@
 #include "frustra/gltf_loader.h"
 #include "frustra/image_io.h"
 #include "frustra/renderer.h"
+#include "frustra/report.h"
 #include "frustra/tracer.h"
 #include "progress.h"
 
@@ -38,7 +39,7 @@ int main(int argc, char** argv) {
   cli.add_option("-s,--spp", spp, "camera samples per pixel (a stratified grid)")
       ->check(CLI::Range(1, 1 << 20))->capture_default_str();
   cli.add_option("-c,--camera", camera, "camera (glTF camera or node name); default: the first");
-  cli.add_option("--ledger-json", ledger_path, "write the light ledger as JSON here");
+  cli.add_option("--ledger-json", ledger_path, "write the light ledger and the pass's statistics as JSON here");
   cli.add_option("-t,--threads,--nthreads", threads, "worker threads (0: all cores)")
       ->check(CLI::Range(0, 4096))->capture_default_str();
   cli.add_option("--exposure", exposure, "PNG exposure in stops (EXR is unaffected)")
@@ -74,6 +75,12 @@ int main(int argc, char** argv) {
   cli.add_flag("--rgb", rgb, "three bands at 650, 550 and 450 nm, one per channel (the default "
                              "for scenes without dispersion)")
       ->excludes(spectral_opt);
+  std::string kernel_name = "filtered";
+  cli.add_option("--kernel", kernel_name,
+                 "geometric kernel: filtered (exact predicates behind a float filter), exact (exact "
+                 "constructions in the splitter too, slower) or double (naive doubles, for comparison "
+                 "only: wrong on degenerate scenes)")
+      ->check(CLI::IsMember({"double", "filtered", "exact"}))->capture_default_str();
   cli.add_flag("-q,--quiet", quiet, "no progress bars");
   try {
     cli.parse(argc, argv);
@@ -94,6 +101,7 @@ int main(int argc, char** argv) {
     const double load_s = seconds_since(t_load);
 
     trace.threads = threads;
+    trace.kernel = *frustra::parse_kernel(kernel_name);
     trace.bands = spectral > 0 ? frustra::Bands::spectral(spectral)
                   : rgb        ? frustra::Bands::rgb()
                                : frustra::default_bands(scene);
@@ -109,6 +117,7 @@ int main(int argc, char** argv) {
     render.spp = spp;
     render.camera = camera;
     render.threads = threads;
+    render.kernel = trace.kernel;
     int nx, ny;
     frustra::sample_grid(spp, nx, ny);
     if (nx * ny != spp)
@@ -124,7 +133,7 @@ int main(int argc, char** argv) {
 
     frustra::write_exr(exr_path, film);
     if (!png_path.empty()) frustra::write_png(png_path, film, exposure);
-    if (!ledger_path.empty()) frustra::write_text_file(ledger_path, transport.ledger.to_json() + "\n");
+    if (!ledger_path.empty()) frustra::write_text_file(ledger_path, frustra::report_json(transport, trace) + "\n");
 
     const auto& st = transport.stats;
     std::fprintf(stderr,
@@ -137,9 +146,10 @@ int main(int argc, char** argv) {
                  transport.footprints.size(), load_s, st.seconds, cam_s, film.width, film.height,
                  nx * ny, spectral > 0 ? (std::to_string(spectral) + " spectral bands").c_str() : "rgb bands");
     std::fprintf(stderr,
-                 "predicates: %llu calls, %llu past the static float filter (to CGAL's exact "
-                 "predicates); largest partition correction %.1e\n",
-                 (unsigned long long)st.predicate_calls, (unsigned long long)st.filter_failures,
+                 "predicates (%s kernel): %llu calls, %llu past the float filter to exact "
+                 "arithmetic, %llu exactly zero; largest partition correction %.1e\n",
+                 frustra::to_string(trace.kernel), (unsigned long long)st.predicate_calls,
+                 (unsigned long long)st.filter_failures, (unsigned long long)st.predicate_zeros,
                  st.max_partition_error);
     transport.ledger.print(std::cerr);
     (void)cam;

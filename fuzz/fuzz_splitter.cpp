@@ -2,14 +2,19 @@
 // coordinates the bytes pick from a coarse grid (half units in [-2, 2], and
 // the apex above them), so that coplanar, collinear, coincident and touching
 // configurations are the common case. The apex may be at infinity, and the
-// beam may have a near plane. Checks: every vertex finite, and the fragments
-// plus the escaped part add up to the beam's measure (the partition), to 1e-9.
+// beam may have a near plane. Checks, on the default (filtered) kernel's
+// result: every vertex finite, the fragments plus the escaped part add up to
+// the beam's measure (the partition) to 1e-9, and no two of them share more
+// than a rounding-sized sliver (1e-12 of the beam). With exact constructions
+// (exact_partition_defect): the parts lie in the beam and are pairwise
+// disjoint, exactly.
 #include "frustra/splitter.h"
 #include "grid_bytes.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <vector>
 
@@ -65,16 +70,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::vector<int> ids(tris.size());
   for (std::size_t k = 0; k < ids.size(); ++k) ids[k] = int(k);
   const SplitResult r = split_beam(tris, ids, beam);
-  double total = 0.0;
-  for (const Fragment& f : r.fragments) {
+  for (const Fragment& f : r.fragments)
     if (!finite(f.polygon)) std::abort();
-    total += beam_measure(f.polygon, beam.apex);
-  }
-  for (const ConvexPolygon& e : r.escaped) {
+  for (const ConvexPolygon& e : r.escaped)
     if (!finite(e)) std::abort();
-    total += beam_measure(e, beam.apex);
+  if (!(partition_error(r, beam) <= 1e-9)) std::abort();
+  if (!(max_overlap(r, beam) <= 1e-12)) std::abort();
+  if (const auto defect = exact_partition_defect(tris, ids, beam)) {
+    std::fprintf(stderr, "exact split: %s\n", defect->c_str());
+    std::abort();
   }
-  const double want = beam_measure(beam.base(), beam.apex);
-  if (!(std::abs(total - want) <= 1e-9 * want)) std::abort();
   return 0;
 }

@@ -11,6 +11,7 @@ add_library(frustra SHARED
   src/predicates.cpp
   src/polygon.cpp
   src/scene.cpp
+  src/scene_generator.cpp
   src/gltf_loader.cpp
   src/bvh.cpp
   src/lights.cpp
@@ -21,6 +22,7 @@ add_library(frustra SHARED
   src/splitter.cpp
   src/splitter_exact.cpp
   src/ledger.cpp
+  src/report.cpp
   src/footprints.cpp
   src/tracer.cpp
   src/camera.cpp

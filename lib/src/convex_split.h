@@ -68,4 +68,27 @@ void normalise_polygon(typename G::Polygon& poly, const typename G::Apex& apex) 
   if (v.size() < 3) v.clear();
 }
 
+// Whether every point lies on the closed negative side of `plane`.
+template <class G, class Points>
+bool all_on_closed_negative_side(const typename G::Plane& plane, const Points& points) {
+  for (const auto& x : points)
+    if (G::side(plane, x) == Sign::Positive) return false;
+  return true;
+}
+
+// Whether the cones from `apex` through the positively oriented, strictly
+// convex polygons p and q share no interior direction. For cones in one open
+// half-space (a beam's), by the separating axis theorem in the central
+// projection, exactly when a side plane of one has all of the other on its
+// closed outer side.
+template <class G>
+bool cones_apart(const typename G::Polygon& p, const typename G::Polygon& q, const typename G::Apex& apex) {
+  for (const auto* s : {&p, &q}) {
+    const auto& other = s == &p ? q : p;
+    for (std::size_t i = 0; i < s->v.size(); ++i)
+      if (all_on_closed_negative_side<G>(G::plane(apex, s->v[i], s->v[(i + 1) % s->v.size()]), other.v)) return true;
+  }
+  return false;
+}
+
 }  // namespace frustra

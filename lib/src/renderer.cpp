@@ -89,6 +89,7 @@ Film render_camera(const Scene& scene, const FootprintIndex& footprints,
   Film film(width, height);
   std::atomic<int> rows_done{0};
   tbb::parallel_for(0, height, [&](int j) {
+    const KernelScope kernel(options.kernel);  // per thread, and this is a task on any
     for (int i = 0; i < width; ++i) {
       Spectrum sum(0.0);
       for (int sy = 0; sy < ny; ++sy)

@@ -29,3 +29,41 @@ SplitResult split_beam(std::span<const Triangle> triangles, std::span<const int>
 }
 
 }  // namespace frustra
+
+namespace frustra {
+namespace {
+
+std::vector<const ConvexPolygon*> parts_of(const SplitResult& split) {
+  std::vector<const ConvexPolygon*> all;
+  for (const Fragment& f : split.fragments) all.push_back(&f.polygon);
+  for (const ConvexPolygon& e : split.escaped) all.push_back(&e);
+  return all;
+}
+
+}  // namespace
+
+double max_overlap(const SplitResult& split, const Beam& beam) {
+  const KernelScope referee(Kernel::Filtered);
+  const double whole = beam_measure(beam.base(), beam.apex);
+  const std::vector<const ConvexPolygon*> all = parts_of(split);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < all.size(); ++i)
+    for (std::size_t j = i + 1; j < all.size(); ++j) {
+      const ConvexPolygon &p = *all[i], &q = *all[j];
+      if (cones_apart<RoundedGeometry>(p, q, beam.apex)) continue;
+      // The part of p inside q's cone.
+      ConvexPolygon shared = p;
+      for (std::size_t k = 0; k < q.v.size() && !shared.empty(); ++k)
+        shared = clip(shared, {beam.apex, q.v[k], q.v[(k + 1) % q.v.size()]});
+      if (!shared.empty()) worst = std::max(worst, beam_measure(shared, beam.apex) / whole);
+    }
+  return worst;
+}
+
+double partition_error(const SplitResult& split, const Beam& beam) {
+  double parts = 0.0;
+  for (const ConvexPolygon* p : parts_of(split)) parts += beam_measure(*p, beam.apex);
+  return std::abs(parts / beam_measure(beam.base(), beam.apex) - 1.0);
+}
+
+}  // namespace frustra

@@ -98,11 +98,8 @@ enum class Order { Disjoint, AInFront, BInFront, Split };
 // from the apex). Exact, on input points.
 template <class G>
 bool cones_disjoint(const Candidate<G>& a, const Candidate<G>& b) {
-  for (const auto& plane : a.cone) {
-    bool outside = true;
-    for (const auto& p : b.occluder.v) outside = outside && G::side(plane, p) != Sign::Positive;
-    if (outside) return true;
-  }
+  for (const auto& plane : a.cone)
+    if (all_on_closed_negative_side<G>(plane, b.occluder.v)) return true;
   return false;
 }
 

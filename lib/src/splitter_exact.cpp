@@ -31,29 +31,9 @@ SplitResult split_beam_exact(std::span<const Triangle> triangles, std::span<cons
   return result;
 }
 
-namespace {
-
-using G = ExactGeometry;
-
-// Whether one of p's cone planes has all of q on its closed outer side. Parts
-// are positively oriented and strictly convex, and their cones lie in one open
-// half-space (the beam's), so by the separating axis theorem (in the central
-// projection) two of them share no interior direction exactly when this holds
-// one way or the other.
-bool separated_by(const G::Polygon& p, const G::Polygon& q, const G::Apex& apex) {
-  for (std::size_t i = 0; i < p.v.size(); ++i) {
-    const G::Plane plane = G::plane(apex, p.v[i], p.v[(i + 1) % p.v.size()]);
-    bool outside = true;
-    for (const G::Point& x : q.v) outside = outside && G::side(plane, x) != Sign::Positive;
-    if (outside) return true;
-  }
-  return false;
-}
-
-}  // namespace
-
 std::optional<std::string> exact_partition_defect(std::span<const Triangle> triangles,
                                                   std::span<const int> candidates, const Beam& beam) {
+  using G = ExactGeometry;
   splitting::Parts<G> parts = splitting::split<G>(triangles, candidates, beam);
   std::vector<const G::Polygon*> all;
   for (const auto& f : parts.fragments) all.push_back(&f.polygon);
@@ -67,7 +47,7 @@ std::optional<std::string> exact_partition_defect(std::span<const Triangle> tria
       for (const G::Point& x : all[i]->v)
         if (G::side(side, x) == Sign::Negative) return "part " + std::to_string(i) + " leaves the beam";
     for (std::size_t j = i + 1; j < all.size(); ++j)
-      if (!separated_by(*all[i], *all[j], apex) && !separated_by(*all[j], *all[i], apex))
+      if (!cones_apart<G>(*all[i], *all[j], apex))
         return "parts " + std::to_string(i) + " and " + std::to_string(j) + " overlap";
   }
   return std::nullopt;

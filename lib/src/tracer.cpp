@@ -46,6 +46,7 @@ struct BeamResult {
     stats.max_partition_error = std::max(stats.max_partition_error, o.stats.max_partition_error);
     stats.predicate_calls += o.stats.predicate_calls;
     stats.filter_failures += o.stats.filter_failures;
+    stats.predicate_zeros += o.stats.predicate_zeros;
   }
 };
 
@@ -110,6 +111,8 @@ class LightPass {
   // longer thins the candidates out: a sliver of a beam along many triangles
   // keeps them all however often it is cut.
   BeamResult process(const Beam& beam, std::size_t parent_candidates = 0) {
+    // The kernel is per thread, and this runs as a task on any of them.
+    const KernelScope kernel(options_.kernel);
     const PredicateStats before = predicate_stats();
     BeamResult out;
     std::vector<int> candidates;
@@ -142,6 +145,7 @@ class LightPass {
     const PredicateStats& after = predicate_stats();
     out.stats.predicate_calls += after.calls - before.calls;
     out.stats.filter_failures += after.filter_failures - before.filter_failures;
+    out.stats.predicate_zeros += after.zero_results - before.zero_results;
   }
 
   // The beam's measure of `poly` (solid angle or cross-section, weighted by a
@@ -446,6 +450,7 @@ class LightPass {
   void split_and_book(const Beam& beam, const std::vector<int>& candidates, BeamResult& out,
                       std::vector<Beam>& reflected) {
     SplitResult split = split_beam(scene_.triangles, candidates, beam);
+    if (options_.on_split) options_.on_split(beam, candidates, split);
     out.stats.beams = 1;
     out.stats.candidates = split.candidates;
     out.stats.fragments = split.fragments.size();
@@ -514,6 +519,7 @@ LightTransport trace_lights(const Scene& scene, const TraceOptions& options) {
   if (options.threads > 0)
     threads.emplace(tbb::global_control::max_allowed_parallelism, std::size_t(options.threads));
 
+  const KernelScope kernel(options.kernel);
   LightTransport out;
   std::vector<Beam> beams;
   std::vector<double> light_flux;

@@ -3,6 +3,7 @@
 
 #include "frustra/film.h"
 #include "frustra/footprints.h"
+#include "frustra/kernel.h"
 #include "frustra/scene.h"
 
 #include <functional>
@@ -17,6 +18,7 @@ struct RenderOptions {
   int spp = 16;
   std::string camera;  // empty: the first camera
   int threads = 0;     // 0: all cores
+  Kernel kernel = Kernel::Filtered;  // for the footprint lookups (see kernel.h)
   std::function<void(double)> progress;  // fraction of rows done, from any thread
 };
 

@@ -48,6 +48,14 @@ SplitResult split_beam(std::span<const Triangle> triangles, std::span<const int>
 SplitResult split_beam_exact(std::span<const Triangle> triangles, std::span<const int> candidates,
                              const Beam& beam);
 
+// Checks of a split's result for tests and benchmarks, with exact predicates
+// whatever the kernel in force. The largest measure two of its parts (fragments
+// and escaped pieces) share, relative to the beam's (0 for a true partition; a
+// rounding-sized sliver where constructed vertices stand for one point).
+double max_overlap(const SplitResult& split, const Beam& beam);
+// |measure of the parts / measure of the beam - 1|.
+double partition_error(const SplitResult& split, const Beam& beam);
+
 // A referee for tests and fuzzing: splits with exact constructions and checks,
 // exactly and before any rounding, that the parts (fragments, then escaped
 // pieces) tile the beam without overlap: each lies inside the beam, and no

@@ -5,12 +5,15 @@
 #pragma once
 
 #include "frustra/footprints.h"
+#include "frustra/kernel.h"
 #include "frustra/ledger.h"
 #include "frustra/scene.h"
 #include "frustra/spectrum.h"
+#include "frustra/splitter.h"
 
 #include <cstdint>
 #include <functional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -42,8 +45,14 @@ struct TraceOptions {
   int max_candidates = 24;
   int max_subdivision = 10;
   int threads = 0;  // 0: all cores
+  // How predicates decide and the splitter constructs (see kernel.h).
+  Kernel kernel = Kernel::Filtered;
   // Called with the fraction of emitted flux traced so far, from any thread.
   std::function<void(double)> progress;
+  // Called after each beam is split, with the candidates it was split against
+  // and the result, from any thread: for checks (bench/robustness) and tools
+  // that show the beam tree.
+  std::function<void(const Beam&, std::span<const int>, const SplitResult&)> on_split;
 };
 
 // Bands for a scene when none are asked for: kDefaultSpectralBands spectral
@@ -64,8 +73,12 @@ struct TraceStats {
   std::uint64_t truncated = 0;           // beams beyond the depth cap
   int max_generation = 0;                // deepest beam traced
   double max_partition_error = 0.0;      // largest |parts / beam - 1| corrected in a split
+  // Predicate calls, those the floating-point filter could not certify (they
+  // went on to exact arithmetic: where the scene's degeneracies are), and
+  // those whose exact answer was zero (exact degeneracies).
   std::uint64_t predicate_calls = 0;
   std::uint64_t filter_failures = 0;
+  std::uint64_t predicate_zeros = 0;
   double seconds = 0.0;
   std::vector<std::string> warnings;
 };

@@ -1,0 +1,40 @@
+// frustra-fuzzgen: write a degenerate glTF scene (see scene_generator.h), the
+// same for the same seed and kind on every machine.
+#include "frustra/errors.h"
+#include "frustra/image_io.h"
+#include "frustra/scene_generator.h"
+
+#include <CLI/CLI.hpp>
+
+#include <cstdint>
+#include <iostream>
+
+int main(int argc, char** argv) {
+  CLI::App cli{"frustra-fuzzgen: write a glTF 2.0 scene built to be degenerate (geometry on a coarse\n"
+               "grid: coplanar and coincident triangles, shared edges, T-junctions, lights in the\n"
+               "planes of walls, mirror boxes, glass resting on floors). Its light intensities are\n"
+               "radiometric: render it with --light-units radiometric."};
+  std::uint64_t seed = 0;
+  std::string kind_name = "soup", out;
+  cli.add_option("--seed", seed, "the scene's seed")->required();
+  cli.add_option("--kind", kind_name, "soup, tiles, mirrors, glass or scales")
+      ->check(CLI::IsMember({"soup", "tiles", "mirrors", "glass", "scales"}))
+      ->capture_default_str();
+  cli.add_option("-o,--output", out, "the .gltf to write")->required();
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return cli.exit(e);
+  } catch (const CLI::ParseError& e) {
+    cli.exit(e);
+    return 2;
+  }
+  try {
+    frustra::SeededChoices choices(seed);
+    frustra::write_text_file(out, frustra::generate_degenerate_gltf(*frustra::parse_degenerate_kind(kind_name), choices));
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+}

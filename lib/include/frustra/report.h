@@ -1,0 +1,22 @@
+// The light pass's report as JSON, for scripts and for --ledger-json: the
+// ledger (see Ledger::to_json: "total" and "lights" at the top level) and what
+// the pass did:
+//   "kernel": "double" | "filtered" | "exact",
+//   "predicates": {"calls", "filter_failures", "exact_zeros"},
+//   "beams": {"split", "quartered", "reflected", "refracted", "culled",
+//             "truncated", "fragments", "max_generation",
+//             "max_partition_correction", "seconds"}.
+// filter_failures counts the predicate calls the floating-point filter could
+// not certify: they went on to exact arithmetic, and mark where the scene's
+// degeneracies are.
+#pragma once
+
+#include "frustra/tracer.h"
+
+#include <string>
+
+namespace frustra {
+
+std::string report_json(const LightTransport& transport, const TraceOptions& options);
+
+}  // namespace frustra
