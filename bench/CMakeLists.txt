@@ -11,3 +11,9 @@ target_link_libraries(frustra_tolerance_convergence PRIVATE frustra::frustra)
 target_include_directories(frustra_tolerance_convergence PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_options(frustra_tolerance_convergence PRIVATE -Wall -Wextra)
 target_compile_definitions(frustra_tolerance_convergence PRIVATE FRUSTRA_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+
+# Not a Google Benchmark: degenerate scenes under each kernel (see its header).
+find_package(CLI11 CONFIG REQUIRED)
+add_executable(frustra-robustness robustness.cpp)
+target_link_libraries(frustra-robustness PRIVATE frustra::frustra CLI11::CLI11)
+target_compile_options(frustra-robustness PRIVATE -Wall -Wextra)

@@ -1,12 +1,6 @@
 #include "frustra/kernel.h"
 
 namespace frustra {
-namespace {
-
-thread_local Kernel current = Kernel::Filtered;
-
-}  // namespace
-
 const char* to_string(Kernel kernel) {
   switch (kernel) {
     case Kernel::Double: return "double";
@@ -22,9 +16,7 @@ std::optional<Kernel> parse_kernel(std::string_view name) {
   return std::nullopt;
 }
 
-Kernel active_kernel() { return current; }
-
-KernelScope::KernelScope(Kernel kernel) : previous_(current) { current = kernel; }
-KernelScope::~KernelScope() { current = previous_; }
+// active_kernel and KernelScope live in predicates.cpp, beside the per-thread
+// state the predicates read.
 
 }  // namespace frustra

@@ -13,7 +13,10 @@
 #include <CGAL/Exact_rational.h>
 #include <CGAL/Interval_nt.h>
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
+#include <optional>
 
 namespace frustra {
 namespace {
@@ -31,25 +34,81 @@ Sign from_cgal(CGAL::Sign s) {
   return s == CGAL::POSITIVE ? Sign::Positive : s == CGAL::NEGATIVE ? Sign::Negative : Sign::Zero;
 }
 
-Sign counted(Sign s) {
-  if (s == Sign::Zero) ++predicate_stats().zero_results;
+// Everything a predicate reads or counts on its thread, in one block so that a
+// call looks it up once. Initial-exec TLS: a predicate is called billions of
+// times, and the general-dynamic model a shared library uses by default costs
+// a call to __tls_get_addr each time.
+struct ThreadState {
+  Kernel kernel = Kernel::Filtered;
+  PredicateStats stats;
+};
+[[gnu::tls_model("initial-exec")]] thread_local ThreadState state;
+
+Sign counted(ThreadState& st, Sign s) {
+  if (s == Sign::Zero) ++st.stats.zero_results;
   return s;
 }
 
 // The sign of a rounded value, as the Double kernel takes it (NaN: zero).
-Sign naive_sign(double x) { return counted(x > 0.0 ? Sign::Positive : x < 0.0 ? Sign::Negative : Sign::Zero); }
-
-bool naive() { return active_kernel() == Kernel::Double; }
+Sign naive_sign(ThreadState& st, double x) {
+  return counted(st, x > 0.0 ? Sign::Positive : x < 0.0 ? Sign::Negative : Sign::Zero);
+}
 
 }  // namespace
 
-PredicateStats& predicate_stats() {
-  thread_local PredicateStats stats;
-  return stats;
+// The exact stage's fast path. Degenerate scenes are degenerate because their
+// coordinates are simple (a grid, a few binary digits), and exactly there the
+// filter fails: the determinant is exactly zero. When the entries of a 3x3
+// determinant are exact doubles that are all multiples of 2^(e - 40), 2^e
+// bounding the largest, they are integers below 2^40 in that unit and the
+// determinant is computed exactly in 128-bit integers (each term is below
+// 2^121). Otherwise (nullopt) CGAL's exact arithmetic decides.
+std::optional<Sign> grid_det3_sign(const double (&m)[9]) {
+  double largest = 0.0;
+  for (double x : m) largest = std::max(largest, std::abs(x));
+  if (largest == 0.0) return Sign::Zero;
+  const int e = int(std::bit_cast<std::uint64_t>(largest) >> 52) - 1022;  // largest < 2^e
+  if (e < -900 || e > 900) return std::nullopt;  // subnormal or near overflow
+  const double unit = std::bit_cast<double>(std::uint64_t(1023 + 40 - e) << 52);  // 2^(40 - e), exact
+  __int128 v[9];
+  for (int i = 0; i < 9; ++i) {
+    const double x = m[i] * unit;  // a power of two: exact
+    const auto n = static_cast<std::int64_t>(x);
+    if (double(n) != x) return std::nullopt;  // bits below the unit
+    v[i] = n;
+  }
+  const __int128 det = v[0] * (v[4] * v[8] - v[5] * v[7]) - v[1] * (v[3] * v[8] - v[5] * v[6]) +
+                       v[2] * (v[3] * v[7] - v[4] * v[6]);
+  return det > 0 ? Sign::Positive : det < 0 ? Sign::Negative : Sign::Zero;
 }
 
+// d = a - b, and whether it is exact (Knuth's TwoSum: its rounding error is zero).
+bool exact_difference(double a, double b, double& d) {
+  d = a - b;
+  const double bv = d - a;
+  return (a - (d - bv)) + (-b - bv) == 0.0;
+}
+
+// The exact sign of det(rows p - o, q - o, r - o) by the fast path, if it applies.
+std::optional<Sign> grid_orient_sign(const Vec3& p, const Vec3& q, const Vec3& r, const Vec3& o) {
+  double m[9];
+  const Vec3* rows[3] = {&p, &q, &r};
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < 3; ++k)
+      if (!exact_difference((*rows[i])[k], o[k], m[3 * i + k])) return std::nullopt;
+  return grid_det3_sign(m);
+}
+
+PredicateStats& predicate_stats() { return state.stats; }
+
+Kernel active_kernel() { return state.kernel; }
+
+KernelScope::KernelScope(Kernel kernel) : previous_(state.kernel) { state.kernel = kernel; }
+KernelScope::~KernelScope() { state.kernel = previous_; }
+
 Sign orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
-  ++predicate_stats().calls;
+  ThreadState& st = state;
+  ++st.stats.calls;
   // CGAL's orientation(a, b, c, d) = sign det(b - a, c - a, d - a) = -sign det(a - d, b - d, c - d).
   const double adx = a.x - d.x, ady = a.y - d.y, adz = a.z - d.z;
   const double bdx = b.x - d.x, bdy = b.y - d.y, bdz = b.z - d.z;
@@ -61,14 +120,17 @@ Sign orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   const double permanent = (std::abs(bdxcdy) + std::abs(cdxbdy)) * std::abs(adz) +
                            (std::abs(cdxady) + std::abs(adxcdy)) * std::abs(bdz) +
                            (std::abs(adxbdy) + std::abs(bdxady)) * std::abs(cdz);
-  if (naive()) return naive_sign(-det);
+  if (st.kernel == Kernel::Double) return naive_sign(st, -det);
   const double bound = kO3dBound * permanent;
   if (std::isfinite(det) && permanent > kUnderflowGuard) {
     if (det > bound) return Sign::Negative;
     if (-det > bound) return Sign::Positive;
   }
-  ++predicate_stats().filter_failures;
-  return counted(from_cgal(CGAL::orientation(K::Point_3(a.x, a.y, a.z), K::Point_3(b.x, b.y, b.z),
+  ++st.stats.filter_failures;
+  // Most exact zeros are a plane tested at one of its own points.
+  if (a == d || b == d || c == d || a == b || b == c || a == c) return counted(st, Sign::Zero);
+  if (const auto s = grid_orient_sign(a, b, c, d)) return counted(st, -*s);
+  return counted(st, from_cgal(CGAL::orientation(K::Point_3(a.x, a.y, a.z), K::Point_3(b.x, b.y, b.z),
                                              K::Point_3(c.x, c.y, c.z), K::Point_3(d.x, d.y, d.z))));
 }
 
@@ -86,8 +148,9 @@ NT det_at_infinity(const Vec3& t, const Vec3& b, const Vec3& c, const Vec3& d) {
 
 Sign orient3d(const Apex& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   if (!a.at_infinity) return orient3d(a.p, b, c, d);
-  ++predicate_stats().calls;
-  if (naive()) return naive_sign(det_at_infinity<double>(a.p, b, c, d));
+  ThreadState& st = state;
+  ++st.stats.calls;
+  if (st.kernel == Kernel::Double) return naive_sign(st, det_at_infinity<double>(a.p, b, c, d));
   {
     // Interval arithmetic certifies the sign in all but near-degenerate cases.
     CGAL::Protect_FPU_rounding<true> rounding;
@@ -95,30 +158,43 @@ Sign orient3d(const Apex& a, const Vec3& b, const Vec3& c, const Vec3& d) {
     if (det.inf() > 0.0) return Sign::Positive;
     if (det.sup() < 0.0) return Sign::Negative;
   }
-  ++predicate_stats().filter_failures;
+  ++st.stats.filter_failures;
+  if (b == c || b == d || c == d) return counted(st, Sign::Zero);
+  {
+    double m[9] = {a.p.x, a.p.y, a.p.z};
+    bool exact = true;
+    for (int k = 0; k < 3; ++k) {
+      exact = exact && exact_difference(c[k], b[k], m[3 + k]);
+      exact = exact && exact_difference(d[k], b[k], m[6 + k]);
+    }
+    if (exact)
+      if (const auto s = grid_det3_sign(m)) return counted(st, *s);
+  }
   const CGAL::Exact_rational det = det_at_infinity<CGAL::Exact_rational>(a.p, b, c, d);
-  return counted(from_cgal(CGAL::sign(det)));
+  return counted(st, from_cgal(CGAL::sign(det)));
 }
 
 Sign orient2d(double ax, double ay, double bx, double by, double cx, double cy) {
-  ++predicate_stats().calls;
+  ThreadState& st = state;
+  ++st.stats.calls;
   const double detleft = (ax - cx) * (by - cy);
   const double detright = (ay - cy) * (bx - cx);
   const double det = detleft - detright;
-  if (naive()) return naive_sign(det);
+  if (st.kernel == Kernel::Double) return naive_sign(st, det);
   const double bound = kO2dBound * (std::abs(detleft) + std::abs(detright));
   if (std::isfinite(det) && std::abs(detleft) + std::abs(detright) > kUnderflowGuard) {
     if (det > bound) return Sign::Positive;
     if (-det > bound) return Sign::Negative;
   }
-  ++predicate_stats().filter_failures;
-  return counted(from_cgal(
+  ++st.stats.filter_failures;
+  return counted(st, from_cgal(
       CGAL::orientation(K::Point_2(ax, ay), K::Point_2(bx, by), K::Point_2(cx, cy))));
 }
 
 bool collinear(const Vec3& a, const Vec3& b, const Vec3& c) {
-  ++predicate_stats().calls;
-  if (naive()) return glm::cross(b - a, c - a) == Vec3(0.0);
+  ThreadState& st = state;
+  ++st.stats.calls;
+  if (st.kernel == Kernel::Double) return glm::cross(b - a, c - a) == Vec3(0.0);
   return CGAL::collinear(K::Point_3(a.x, a.y, a.z), K::Point_3(b.x, b.y, b.z),
                          K::Point_3(c.x, c.y, c.z));
 }

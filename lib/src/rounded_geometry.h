@@ -37,25 +37,24 @@ struct RoundedGeometry {
 
   // The point where segment (p, q) crosses `plane`, p and q strictly on
   // opposite sides (an exact decision already taken). Built the same way
-  // whichever order p and q come in: sort them, then interpolate by the signed
-  // distances of the plane's double normal, so that neighbouring polygons cut by
-  // one plane get the same bits. Rounded.
+  // whichever order p and q come in, and for the plane and its flip (a
+  // neighbouring beam's side): p, q and the plane's b, c are sorted first, so
+  // that polygons cut by one plane get the same bits. Rounded.
+  //
+  // The plane's normal is taken as (u - a) x (w - u), with u, w the sorted b, c,
+  // and distances are measured from u (the sign of n does not
+  // matter): the same plane as (b - a) x (c - a), but
+  // well conditioned when b and c are close and far from a (the side of a thin
+  // beam seen from a distant virtual apex), where the cross product of two
+  // nearly parallel long vectors would lose every digit.
   static Point crossing(Point p, Point q, const Plane& plane) {
     if (lex_less(q, p)) std::swap(p, q);
-    // A plane through an apex at infinity contains the travel direction t; it
-    // is measured from the lesser of b and c, so that the plane and its flip (a
-    // neighbouring beam's side) give negated distances, bit for bit.
-    Vec3 o = plane.a.p, n;
-    if (plane.a.at_infinity) {
-      const bool swapped = lex_less(plane.c, plane.b);
-      o = swapped ? plane.c : plane.b;
-      n = glm::cross(plane.a.p, (swapped ? plane.b : plane.c) - o);
-      if (swapped) n = -n;
-    } else {
-      n = glm::cross(plane.b - o, plane.c - o);
-    }
-    const double dp = glm::dot(n, p - o);
-    const double dq = glm::dot(n, q - o);
+    const bool swapped = lex_less(plane.c, plane.b);
+    const Vec3 u = swapped ? plane.c : plane.b, w = swapped ? plane.b : plane.c;
+    // Through an apex at infinity the plane contains the travel direction.
+    const Vec3 n = glm::cross(plane.a.at_infinity ? plane.a.p : u - plane.a.p, w - u);
+    const double dp = glm::dot(n, p - u);
+    const double dq = glm::dot(n, q - u);
     const double t = dp / (dp - dq);
     // The exact decision says the crossing lies strictly inside the segment;
     // keep the rounded parameter inside too.

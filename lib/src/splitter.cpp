@@ -10,6 +10,9 @@
 #include "rounded_geometry.h"
 #include "splitter_algorithm.h"
 
+#include <algorithm>
+#include <cmath>
+
 namespace frustra {
 
 void beam_candidates(std::span<const Triangle> triangles, const Bvh& bvh, const Beam& beam,
@@ -40,11 +43,29 @@ std::vector<const ConvexPolygon*> parts_of(const SplitResult& split) {
   return all;
 }
 
+// What a split's measures are compared with: the beam's measure, or for a
+// needle the square of its width across (in radians about a finite apex, in
+// metres across parallel rays). Rounding moves a part's vertices by a fraction
+// of their distance, so a part's measure is off by about that times the
+// part's length: relative to a needle's own tiny measure that is large however
+// exact the split's decisions were, relative to its extent it is not.
+double measure_scale(const Beam& beam) {
+  double extent = 0.0;
+  for (std::size_t i = 0; i < beam.sides(); ++i)
+    for (std::size_t j = i + 1; j < beam.sides(); ++j) {
+      const Vec3 a = beam.apex.ray_to(beam.corners[i]), b = beam.apex.ray_to(beam.corners[j]);
+      extent = std::max(extent, beam.apex.at_infinity
+                                    ? glm::length(glm::cross(beam.corners[j] - beam.corners[i], beam.apex.p))
+                                    : std::acos(std::clamp(glm::dot(glm::normalize(a), glm::normalize(b)), -1.0, 1.0)));
+    }
+  return std::max(beam_measure(beam.base(), beam.apex), extent * extent);
+}
+
 }  // namespace
 
 double max_overlap(const SplitResult& split, const Beam& beam) {
   const KernelScope referee(Kernel::Filtered);
-  const double whole = beam_measure(beam.base(), beam.apex);
+  const double whole = measure_scale(beam);
   const std::vector<const ConvexPolygon*> all = parts_of(split);
   double worst = 0.0;
   for (std::size_t i = 0; i < all.size(); ++i)
@@ -63,7 +84,7 @@ double max_overlap(const SplitResult& split, const Beam& beam) {
 double partition_error(const SplitResult& split, const Beam& beam) {
   double parts = 0.0;
   for (const ConvexPolygon* p : parts_of(split)) parts += beam_measure(*p, beam.apex);
-  return std::abs(parts / beam_measure(beam.base(), beam.apex) - 1.0);
+  return std::abs(parts - beam_measure(beam.base(), beam.apex)) / measure_scale(beam);
 }
 
 }  // namespace frustra

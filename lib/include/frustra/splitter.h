@@ -49,11 +49,14 @@ SplitResult split_beam_exact(std::span<const Triangle> triangles, std::span<cons
                              const Beam& beam);
 
 // Checks of a split's result for tests and benchmarks, with exact predicates
-// whatever the kernel in force. The largest measure two of its parts (fragments
-// and escaped pieces) share, relative to the beam's (0 for a true partition; a
-// rounding-sized sliver where constructed vertices stand for one point).
+// whatever the kernel in force. Both are relative to the beam's measure, or for
+// a needle-thin beam to the square of its width across (rounding moves a
+// needle's measure by an amount that scales with its length, not its area).
+// The largest measure two of its parts (fragments and escaped pieces) share: 0
+// for a true partition, rounding-sized where constructed vertices stand for
+// one point.
 double max_overlap(const SplitResult& split, const Beam& beam);
-// |measure of the parts / measure of the beam - 1|.
+// |measure of the parts - measure of the beam|.
 double partition_error(const SplitResult& split, const Beam& beam);
 
 // A referee for tests and fuzzing: splits with exact constructions and checks,
