@@ -9,6 +9,7 @@ pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 
 add_library(frustra SHARED
   src/predicates.cpp
+  src/exact_constructions.cpp
   src/polygon.cpp
   src/scene.cpp
   src/scene_generator.cpp

@@ -14,7 +14,8 @@ add_executable(frustra_tests
   directional_test.cpp
   dispersion_test.cpp
   medium_test.cpp
-  texture_test.cpp)
+  texture_test.cpp
+  degeneracy_test.cpp)
 find_package(nlohmann_json CONFIG REQUIRED)
 target_link_libraries(frustra_tests PRIVATE frustra::frustra GTest::gtest_main nlohmann_json::nlohmann_json)
 target_include_directories(frustra_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -48,6 +48,10 @@ struct ExactGeometry {
   static Vec3 rounded(const Point& p) {
     return {CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z())};
   }
+  static Vec3 ray(const Apex& a, const Point& p) {
+    return a.at_infinity ? Vec3(CGAL::to_double(a.t.x()), CGAL::to_double(a.t.y()), CGAL::to_double(a.t.z()))
+                         : rounded(p) - rounded(a.p);
+  }
   static ConvexPolygon rounded(const Polygon& poly) {
     ConvexPolygon out;
     for (const Point& p : poly.v) out.v.push_back(rounded(p));

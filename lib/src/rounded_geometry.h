@@ -5,11 +5,15 @@
 // Exact kernel's policy (exact_geometry.h) provides the same one.
 #pragma once
 
+#include "frustra/kernel.h"
 #include "frustra/polygon.h"
 #include "frustra/predicates.h"
 
+#include "exact_constructions.h"
+
 #include <algorithm>
 #include <array>
+#include <cmath>
 
 namespace frustra {
 
@@ -22,6 +26,9 @@ struct RoundedGeometry {
   static Point point(const Vec3& p) { return p; }
   static Apex apex(const frustra::Apex& a) { return a; }
   static ConvexPolygon rounded(Polygon p) { return p; }
+  static Vec3 rounded(const Point& p) { return p; }
+  // Direction of the ray from the apex through p (not normalised).
+  static Vec3 ray(const Apex& a, const Point& p) { return a.ray_to(p); }
 
   static Plane plane(const Apex& a, const Point& b, const Point& c) { return {a, b, c}; }
   static Plane flipped(const Plane& p) { return p.flipped(); }
@@ -39,29 +46,49 @@ struct RoundedGeometry {
   // opposite sides (an exact decision already taken). Built the same way
   // whichever order p and q come in, and for the plane and its flip (a
   // neighbouring beam's side): p, q and the plane's b, c are sorted first, so
-  // that polygons cut by one plane get the same bits. Rounded.
+  // that polygons cut by one plane get the same bits.
   //
-  // The plane's normal is taken as (u - a) x (w - u), with u, w the sorted b, c,
-  // and distances are measured from u (the sign of n does not
-  // matter): the same plane as (b - a) x (c - a), but
+  // A filtered construction: in doubles when a forward error bound shows the
+  // crossing's parameter along the segment accurate to kCrossingAccuracy,
+  // otherwise exactly and rounded once (exact_constructions.h). The double
+  // path takes the plane's normal as (u - a) x (w - u), with u, w the sorted b,
+  // c, and measures distances from u: the same plane as (b - a) x (c - a), but
   // well conditioned when b and c are close and far from a (the side of a thin
-  // beam seen from a distant virtual apex), where the cross product of two
-  // nearly parallel long vectors would lose every digit.
+  // beam seen from a distant virtual apex). What is left ill conditioned is a
+  // segment nearly parallel to the plane (nearly coplanar triangles cutting
+  // each other), and that goes exact.
   static Point crossing(Point p, Point q, const Plane& plane) {
     if (lex_less(q, p)) std::swap(p, q);
     const bool swapped = lex_less(plane.c, plane.b);
     const Vec3 u = swapped ? plane.c : plane.b, w = swapped ? plane.b : plane.c;
     // Through an apex at infinity the plane contains the travel direction.
-    const Vec3 n = glm::cross(plane.a.at_infinity ? plane.a.p : u - plane.a.p, w - u);
-    const double dp = glm::dot(n, p - u);
-    const double dq = glm::dot(n, q - u);
-    const double t = dp / (dp - dq);
+    const Vec3 A = plane.a.at_infinity ? plane.a.p : u - plane.a.p, B = w - u;
+    const Vec3 n = glm::cross(A, B);
+    const Vec3 dp_ = p - u, dq_ = q - u;
+    const double dp = glm::dot(n, dp_), dq = glm::dot(n, dq_);
+    // |error of n_i| <= 5 eps N_i, with N the cross product's permanent (A and
+    // B rounded, two products, one difference), and the dot product adds
+    // 4 eps per term; 10 eps covers both with room.
+    const Vec3 N(std::abs(A.y * B.z) + std::abs(A.z * B.y), std::abs(A.z * B.x) + std::abs(A.x * B.z),
+                 std::abs(A.x * B.y) + std::abs(A.y * B.x));
+    const double error = 10.0 * kEpsilon * (glm::dot(N, glm::abs(dp_)) + glm::dot(N, glm::abs(dq_)));
+    const double gap = dp - dq;  // |dp| + |dq| when the rounded signs agree with the exact ones
+    // (The Double kernel is plain doubles throughout, constructions included.)
+    if ((!(error <= kCrossingAccuracy * std::abs(gap)) || !std::isfinite(gap)) && active_kernel() != Kernel::Double)
+      return exact_crossing(p, q, plane);
+    const double t = dp / gap;
     // The exact decision says the crossing lies strictly inside the segment;
     // keep the rounded parameter inside too.
     if (!(t > 0.0)) return p;
     if (!(t < 1.0)) return q;
     return p + (q - p) * t;
   }
+
+ private:
+  static constexpr double kEpsilon = 1.1102230246251565e-16;  // half an ulp of 1
+  // How far (as a fraction of the segment) a crossing computed in doubles may
+  // be from the true one before it is computed exactly instead.
+  static constexpr double kCrossingAccuracy = 1e-12;
 };
 
 }  // namespace frustra

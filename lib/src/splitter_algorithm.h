@@ -20,6 +20,7 @@
 
 #include "convex_split.h"
 
+#include <algorithm>
 #include <array>
 #include <optional>
 #include <span>
@@ -149,6 +150,53 @@ Order depth_order(const Candidate<G>& a, const Candidate<G>& b) {
   return Order::Split;
 }
 
+// Where b and a cut each other (Order::Split): the plane through the apex and
+// the line in which a's plane meets b's triangle, oriented so that its positive
+// side is where b is in front of a. Splitting b's pieces by it rather than by
+// a's plane gives the same halves in exact arithmetic (within b's plane the two
+// planes meet in that line), but it is not nearly parallel to b when a and b
+// are nearly coplanar: then a's plane would cut b's rounded pieces at points
+// that rounding moves by its own size over the angle between the planes, and
+// the two triangles' cuts would not meet. The line's points are constructed on
+// b's input edges. Of the two planes the better conditioned is used (a choice
+// between two exact answers, so a measured one): a's plane meets b's at the
+// angle between their normals; the cut is as good as its two points are far
+// apart on b, times the angle at which it meets b's plane. None when a's plane
+// is the better, or the points cannot be found (b touches a's plane at a point).
+template <class G>
+std::optional<typename G::Plane> mutual_cut(const Candidate<G>& b, const Candidate<G>& a, const typename G::Apex& apex) {
+  const typename G::Plane towards = a.plane_towards_apex();
+  std::array<Sign, 3> side;
+  for (int i = 0; i < 3; ++i) side[i] = G::side(towards, b.v[i]);
+  std::vector<typename G::Point> line;
+  for (int i = 0; i < 3; ++i) {
+    const int j = (i + 1) % 3;
+    if (side[i] == Sign::Zero) line.push_back(b.v[i]);
+    else if (side[j] != Sign::Zero && side[i] != side[j]) line.push_back(G::crossing(b.v[i], b.v[j], towards));
+  }
+  if (line.size() < 2 || G::same(line[0], line[1])) return std::nullopt;
+  {
+    const Vec3 na = glm::normalize(a.tri->normal()), nb = glm::normalize(b.tri->normal());
+    const Vec3 l0 = G::rounded(line[0]), l1 = G::rounded(line[1]);
+    const Vec3 along = l1 - l0;
+    const Vec3 ray = G::ray(apex, line[0]);
+    const Vec3 ns = glm::cross(ray, along);
+    const double diameter = std::max({glm::length(b.tri->v[1] - b.tri->v[0]), glm::length(b.tri->v[2] - b.tri->v[1]),
+                                      glm::length(b.tri->v[0] - b.tri->v[2])});
+    const double by_plane = glm::length(glm::cross(na, nb));
+    const double by_cut = glm::length(along) / diameter * glm::length(glm::cross(glm::normalize(ns), nb));
+    if (!(by_cut > by_plane)) return std::nullopt;
+  }
+  const typename G::Plane cut = G::plane(apex, line[0], line[1]);
+  // A vertex of b in front of a's plane tells the orientation.
+  for (int i = 0; i < 3; ++i) {
+    if (side[i] != Sign::Positive) continue;
+    const Sign s = G::side(cut, b.v[i]);
+    if (s != Sign::Zero) return s == Sign::Positive ? cut : G::flipped(cut);
+  }
+  return std::nullopt;
+}
+
 // Whether `piece` and the cone of `a` can overlap: false when the piece lies
 // wholly outside one of the cone's planes.
 template <class G>
@@ -241,6 +289,8 @@ Parts<G> split(std::span<const Triangle> triangles, std::span<const int> candida
       if (&a == &b || a.clipped.empty() || pieces.empty()) continue;
       const Order order = depth_order(a, b);
       if (order == Order::BInFront || order == Order::Disjoint) continue;
+      std::optional<Plane> cut;
+      if (order == Order::Split) cut = mutual_cut(b, a, apex);
       next.clear();
       for (const Polygon& piece : pieces) {
         if (!may_overlap(piece, a)) {
@@ -251,8 +301,8 @@ Parts<G> split(std::span<const Triangle> triangles, std::span<const int> candida
           subtract_cone(piece, a, apex, next);
           continue;
         }
-        // Split by a's plane: the near half is in front of a, the far half loses a's cone.
-        split_polygon<G>(piece, a.plane_towards_apex(), &near_half, &far_half);
+        // The near half is in front of a, the far half loses a's cone.
+        split_polygon<G>(piece, cut ? *cut : a.plane_towards_apex(), &near_half, &far_half);
         normalise_polygon<G>(near_half, apex);
         normalise_polygon<G>(far_half, apex);
         if (!near_half.empty()) next.push_back(near_half);
