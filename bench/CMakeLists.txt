@@ -17,3 +17,8 @@ find_package(CLI11 CONFIG REQUIRED)
 add_executable(frustra-robustness robustness.cpp)
 target_link_libraries(frustra-robustness PRIVATE frustra::frustra CLI11::CLI11)
 target_compile_options(frustra-robustness PRIVATE -Wall -Wextra)
+# In CI: generated degenerate scenes break nothing under filtered and exact
+# (the program exits non-zero if they do).
+if(FRUSTRA_BUILD_TESTS)
+  add_test(NAME robustness.generated_scenes COMMAND frustra-robustness -k 40 --timeout 300)
+endif()

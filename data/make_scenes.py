@@ -547,6 +547,29 @@ def mirror_corridor():
              extra=tiles_extra())
 
 
+def micro_gobo():
+    # A checkerboard of micrometre tiles a micrometre under a lamp throws a
+    # checkerboard of metre squares on a floor a million metres across:
+    # coordinates from 1e-6 to 1e6 in one scene. The double kernel's rounded
+    # determinants get these nearly parallel rays wrong (see README,
+    # Robustness); the filtered and exact kernels do not.
+    u, n = 1e-6, 3
+    tiles = []
+    for i in range(-n, n):
+        for k in range(-n, n):
+            if (i + k) % 2 == 0:
+                tiles += quad((i * u, 1 - u, k * u), (i * u, 1 - u, (k + 1) * u),
+                              ((i + 1) * u, 1 - u, (k + 1) * u), ((i + 1) * u, 1 - u, k * u))
+    big = 1e6
+    objects = [("floor", quad((-big, 0, -big), (-big, 0, big), (big, 0, big), (big, 0, -big)), 0),
+               ("gobo", tiles, 1)]
+    mats = [diffuse("floor", (0.8, 0.8, 0.8)), diffuse("gobo", (0.8, 0.8, 0.8), double_sided=True)]
+    lights = [{"name": "lamp", "type": "point", "intensity": 200.0}]
+    light_nodes = [{"name": "lamp", "translation": [0.3 * u, 1.0, 0.1 * u],
+                    "extensions": {"KHR_lights_punctual": {"light": 0}}}]
+    showcase("scenes/micro_gobo.gltf", objects, mats, lights, light_nodes, (0.0, 7.0, 5.0), (0.0, 0.0, 0.0), 0.9)
+
+
 if __name__ == "__main__":
     shadows_room()
     strip_and_fan()
@@ -558,4 +581,5 @@ if __name__ == "__main__":
     prism_spectrum()
     pool_caustics()
     glass_sphere_caustic()
+    micro_gobo()
     mirror_corridor()

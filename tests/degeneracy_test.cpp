@@ -195,7 +195,7 @@ std::vector<Case> cases() {
                    add_outward(s, P(f[0]), P(f[1]), P(f[2]), mid, glass);
                    add_outward(s, P(f[0]), P(f[2]), P(f[3]), mid, glass);
                  }
-                 add_point_light(s, {0.25, 2, 0.5}, Spectrum(1.0));
+                 add_point_light(s, {0.25, 2, 0.6}, Spectrum(1.0));
                  return s;
                }, std::nullopt, 16});
   // Micrometre tiles a micrometre under the light cast metre-wide shadows on a
@@ -229,10 +229,6 @@ std::vector<Case> cases() {
     if (c[i].name == "light_exactly_on_a_surface")
       m.no_measure_checks = "moved, the light is no longer on the floor but within the rounding of 1 km "
                             "coordinates (1e-13 m) of it: the floor's solid angle is not defined to rounding";
-    if (c[i].name == "triangles_on_and_touching_the_near_plane" || c[i].name == "glass_solid_touching_a_floor")
-      m.no_measure_checks = "known issue: reflected and refracted beams whose near plane is within rounding "
-                            "of other triangles' planes lose up to 13% of a beam's measure in a split "
-                            "(filtered; 1e-3 exact, glass only); see the README's Robustness section";
     c.push_back(std::move(m));
   }
   return c;

@@ -16,6 +16,10 @@
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Interval_nt.h>
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <utility>
 #include <vector>
 
 namespace frustra {
@@ -45,11 +49,19 @@ struct ExactGeometry {
     e.at_infinity = a.at_infinity;
     return e;
   }
-  static Vec3 rounded(const Point& p) {
-    return {CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z())};
+  // A coordinate to the nearest double, or near enough: its interval
+  // approximation when that is tight, the exact value otherwise. (Lazy numbers
+  // built through nearly parallel planes have wide intervals, whose midpoint
+  // can be far from the value.)
+  static double rounded(const K::FT& x) {
+    const std::pair<double, double> i = CGAL::to_interval(x);
+    if (i.second - i.first <= 4.0 * std::numeric_limits<double>::epsilon() * std::max(std::abs(i.first), std::abs(i.second)))
+      return 0.5 * (i.first + i.second);
+    return CGAL::to_double(x.exact());
   }
+  static Vec3 rounded(const Point& p) { return {rounded(p.x()), rounded(p.y()), rounded(p.z())}; }
   static Vec3 ray(const Apex& a, const Point& p) {
-    return a.at_infinity ? Vec3(CGAL::to_double(a.t.x()), CGAL::to_double(a.t.y()), CGAL::to_double(a.t.z()))
+    return a.at_infinity ? Vec3(rounded(a.t.x()), rounded(a.t.y()), rounded(a.t.z()))
                          : rounded(p) - rounded(a.p);
   }
   static ConvexPolygon rounded(const Polygon& poly) {

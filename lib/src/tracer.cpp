@@ -74,14 +74,19 @@ std::vector<Beam> subdivide(const Beam& beam) {
 // merged when closer than this fraction of the section's size: a clean-up of a
 // new construction, which moves the child's boundary by no more than that.
 constexpr double kSectionMergeFraction = 1e-9;
+// And whatever the section's size, two vertices closer than the rounding of
+// their coordinates (this many ulps of the largest) are one point: a section
+// no wider than that is rounding noise, not a beam.
+constexpr double kSectionMergeUlps = 16.0 * 2.220446049250313e-16;
 
 void clean_section(ConvexPolygon& section, const Apex& apex) {
   const Bounds3 b = section.bounds();
-  const double size = glm::length(b.hi - b.lo);
+  const double magnitude = std::max(glm::length(b.lo), glm::length(b.hi));
+  const double merge = std::max(kSectionMergeFraction * glm::length(b.hi - b.lo), kSectionMergeUlps * magnitude);
   std::vector<Vec3> kept;
   for (const Vec3& p : section.v)
-    if (kept.empty() || glm::length(p - kept.back()) > kSectionMergeFraction * size) kept.push_back(p);
-  while (kept.size() > 1 && glm::length(kept.front() - kept.back()) <= kSectionMergeFraction * size)
+    if (kept.empty() || glm::length(p - kept.back()) > merge) kept.push_back(p);
+  while (kept.size() > 1 && glm::length(kept.front() - kept.back()) <= merge)
     kept.pop_back();
   section.v = std::move(kept);
   normalise_against(section, apex);
@@ -474,9 +479,16 @@ class LightPass {
       parts += m;
     }
     const double carried = measure(beam, beam.base());
+    double finished = 0.0;  // flux that ends in this beam, for the progress report
+    if (!(parts > 0.0)) {
+      // Every part vanished as degenerate (a beam no wider than rounding):
+      // what it carried ends here, booked.
+      out.ledger.culled += beam.intensity * carried;
+      ++out.stats.culled;
+      finished = sum(beam.intensity) * carried;
+    }
     const double scale = parts > 0.0 ? carried / parts : 1.0;
     out.stats.max_partition_error = std::max(out.stats.max_partition_error, std::abs(scale - 1.0));
-    double finished = 0.0;  // flux that ends in this beam, for the progress report
     for (const Spectrum& f : escaped_flux) {
       out.ledger.escaped += f * scale;
       finished += sum(f) * scale;
