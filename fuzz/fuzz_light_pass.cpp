@@ -29,8 +29,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string gltf = generate_degenerate_gltf(kind, choices);
   const Scene scene = load_gltf_from_memory(gltf, "generated", ".", {LightUnits::Radiometric});
   TraceOptions options;
+  // Small trees: a mirror box under the exact kernel and the sanitizers would
+  // take minutes per input at the default depth and threshold.
   options.threads = 1;
-  options.max_depth = 12;
+  options.max_depth = 4;
+  options.min_flux = 1e-4;
   options.kernel = (data[0] / std::size(kAllDegenerateKinds)) % 4 == 0 ? Kernel::Exact : Kernel::Filtered;
   options.on_split = [](const Beam& beam, std::span<const int>, const SplitResult& split) {
     if (!(partition_error(split, beam) <= 1e-6)) std::abort();

@@ -15,8 +15,8 @@ mode=${2:-time}
 rate() {
   case "$1" in
     fuzz_loader) echo 10000 ;;
-    fuzz_splitter) echo 3000 ;;
-    *) echo 35 ;;
+    fuzz_splitter) echo 240 ;;
+    *) echo 2 ;;
   esac
 }
 if [ "${FRUSTRA_FUZZ_BUILD:-1}" != 0 ]; then

@@ -15,7 +15,8 @@ add_executable(frustra_tests
   dispersion_test.cpp
   medium_test.cpp
   texture_test.cpp
-  degeneracy_test.cpp)
+  degeneracy_test.cpp
+  scene_generator_test.cpp)
 find_package(nlohmann_json CONFIG REQUIRED)
 target_link_libraries(frustra_tests PRIVATE frustra::frustra GTest::gtest_main nlohmann_json::nlohmann_json)
 target_include_directories(frustra_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -30,7 +31,7 @@ set(BAD ${PROJECT_SOURCE_DIR}/data/bad)
 set(CHECK ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.sh)
 set(RENDER $<TARGET_FILE:frustra-render>)
 function(bad_input name pattern)
-  add_test(NAME app.bad_input.${name} COMMAND bash ${CHECK} "${pattern}" ${RENDER} ${ARGN})
+  add_test(NAME app.bad_input.${name} COMMAND bash ${CHECK} "${pattern}" ${RENDER} ${ARGN} -q)
 endfunction()
 set(OUT ${CMAKE_CURRENT_BINARY_DIR}/bad_out.exr)
 bad_input(missing_file "no such file" ${BAD}/does_not_exist.gltf -o ${OUT})
@@ -57,6 +58,17 @@ bad_input(negative_dispersion "materials\\[0\\]: KHR_materials_dispersion.disper
 bad_input(too_few_bands "spectral" ${PROJECT_SOURCE_DIR}/data/refs/s1_plane_point.gltf -o ${OUT} --spectral 2)
 bad_input(rgb_and_spectral "excludes" ${PROJECT_SOURCE_DIR}/data/refs/s1_plane_point.gltf -o ${OUT} --rgb --spectral 8)
 bad_input(unwritable_output "cannot write" ${PROJECT_SOURCE_DIR}/data/refs/s1_plane_point.gltf -o /nonexistent/dir/x.exr)
+bad_input(unknown_kernel "--kernel: .*not in" ${PROJECT_SOURCE_DIR}/data/refs/s1_plane_point.gltf -o ${OUT} --kernel float)
+
+# frustra-fuzzgen on bad options.
+set(FUZZGEN $<TARGET_FILE:frustra-fuzzgen>)
+function(fuzzgen_bad_input name pattern)
+  add_test(NAME fuzzgen.bad_input.${name} COMMAND bash ${CHECK} "${pattern}" ${FUZZGEN} ${ARGN})
+endfunction()
+fuzzgen_bad_input(unknown_kind "--kind: .*not in" --seed 1 --kind cubes -o ${CMAKE_CURRENT_BINARY_DIR}/gen.gltf)
+fuzzgen_bad_input(no_seed "--seed is required" --kind soup -o ${CMAKE_CURRENT_BINARY_DIR}/gen.gltf)
+fuzzgen_bad_input(bad_seed "--seed" --seed minus-one -o ${CMAKE_CURRENT_BINARY_DIR}/gen.gltf)
+fuzzgen_bad_input(unwritable_output "cannot write" --seed 1 -o /nonexistent/dir/gen.gltf)
 
 # The installed package works for a program outside the tree.
 add_test(NAME package.find_package

@@ -5,7 +5,7 @@
 set -u
 pattern=$1
 shift
-err=$("$@" -q 2>&1 >/dev/null)
+err=$("$@" 2>&1 >/dev/null)
 status=$?
 if [ "$status" -eq 0 ]; then
   echo "FAIL: exited 0; expected an error matching: $pattern"; echo "$err"; exit 1
