@@ -4,6 +4,8 @@
 #include "frustra/image_io.h"
 #include "frustra/scene_generator.h"
 
+#include "command_line.h"
+
 #include <CLI/CLI.hpp>
 
 #include <cstdint>
@@ -21,14 +23,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"soup", "tiles", "mirrors", "glass", "scales"}))
       ->capture_default_str();
   cli.add_option("-o,--output", out, "the .gltf to write")->required();
-  try {
-    cli.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return cli.exit(e);
-  } catch (const CLI::ParseError& e) {
-    cli.exit(e);
-    return 2;
-  }
+  if (const auto status = frustra::app::parse_command_line(cli, argc, argv)) return *status;
   try {
     frustra::SeededChoices choices(seed);
     frustra::write_text_file(out, frustra::generate_degenerate_gltf(*frustra::parse_degenerate_kind(kind_name), choices));

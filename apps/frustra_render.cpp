@@ -7,6 +7,7 @@
 #include "frustra/renderer.h"
 #include "frustra/report.h"
 #include "frustra/tracer.h"
+#include "command_line.h"
 #include "progress.h"
 
 #include <CLI/CLI.hpp>
@@ -82,14 +83,7 @@ int main(int argc, char** argv) {
                  "only: wrong on degenerate scenes)")
       ->check(CLI::IsMember({"double", "filtered", "exact"}))->capture_default_str();
   cli.add_flag("-q,--quiet", quiet, "no progress bars");
-  try {
-    cli.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return cli.exit(e);
-  } catch (const CLI::ParseError& e) {
-    cli.exit(e);
-    return 2;
-  }
+  if (const auto status = frustra::app::parse_command_line(cli, argc, argv)) return *status;
 
   try {
     const auto t_load = std::chrono::steady_clock::now();
