@@ -50,7 +50,7 @@ struct RoundedGeometry {
   //
   // A filtered construction: in doubles when a forward error bound shows the
   // crossing's parameter along the segment accurate to kCrossingAccuracy,
-  // otherwise exactly and rounded once (exact_constructions.h). The double
+  // otherwise from exact distances (exact_constructions.h). The double
   // path takes the plane's normal as (u - a) x (w - u), with u, w the sorted b,
   // c, and measures distances from u: the same plane as (b - a) x (c - a), but
   // well conditioned when b and c are close and far from a (the side of a thin

@@ -43,6 +43,8 @@ std::vector<const ConvexPolygon*> parts_of(const SplitResult& split) {
   return all;
 }
 
+}  // namespace
+
 // What a split's measures are compared with: the beam's measure, or for a
 // needle the square of its width across (in radians about a finite apex, in
 // metres across parallel rays). Rounding moves a part's vertices by a fraction
@@ -60,8 +62,6 @@ double measure_scale(const Beam& beam) {
     }
   return std::max(beam_measure(beam.base(), beam.apex), extent * extent);
 }
-
-}  // namespace
 
 double max_overlap(const SplitResult& split, const Beam& beam) {
   const KernelScope referee(Kernel::Filtered);

@@ -56,6 +56,8 @@ SplitResult split_beam_exact(std::span<const Triangle> triangles, std::span<cons
 // for a true partition, rounding-sized where constructed vertices stand for
 // one point.
 double max_overlap(const SplitResult& split, const Beam& beam);
+// The measure those are relative to: max(the beam's measure, its width squared).
+double measure_scale(const Beam& beam);
 // |measure of the parts - measure of the beam|.
 double partition_error(const SplitResult& split, const Beam& beam);
 

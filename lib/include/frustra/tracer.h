@@ -72,7 +72,9 @@ struct TraceStats {
   std::uint64_t culled = 0;              // beams below the flux threshold
   std::uint64_t truncated = 0;           // beams beyond the depth cap
   int max_generation = 0;                // deepest beam traced
-  double max_partition_error = 0.0;      // largest |parts / beam - 1| corrected in a split
+  // Largest |parts / beam - 1| corrected in a split, relative to the beam's
+  // measure or for a needle its width squared (see measure_scale).
+  double max_partition_error = 0.0;
   // Predicate calls, those the floating-point filter could not certify (they
   // went on to exact arithmetic: where the scene's degeneracies are), and
   // those whose exact answer was zero (exact degeneracies).
