@@ -62,7 +62,9 @@ Outcome trace_and_check(const std::string& gltf, Kernel kernel, int max_depth) {
   options.max_depth = max_depth;
   options.kernel = kernel;
   double checking = 0.0;
-  options.on_split = [&](const Beam& beam, std::span<const int>, const SplitResult& split) {
+  options.on_split = [&](const SplitEvent& event) {
+    const Beam& beam = event.beam;
+    const SplitResult& split = event.split;
     const auto start = std::chrono::steady_clock::now();
     const double p = partition_error(split, beam), o = max_overlap(split, beam);
     out.worst_partition = std::max(out.worst_partition, std::isfinite(p) ? p : 1e300);

@@ -570,6 +570,20 @@ def micro_gobo():
     showcase("scenes/micro_gobo.gltf", objects, mats, lights, light_nodes, (0.0, 7.0, 5.0), (0.0, 0.0, 0.0), 0.9)
 
 
+def debug_mirror_floor():
+    # For frustra-debug's tests: a lamp at (0, 1, 0) over a floor, a mirror at
+    # x = 1.5 facing it, and a camera straight above the floor point
+    # (1, 0, 0.3), which the lamp lights directly and through the mirror (from
+    # its image at (3, 1, 0)).
+    floor = quad((-2, 0, -2), (-2, 0, 2), (2, 0, 2), (2, 0, -2))
+    mirror_quad = outward(quad((1.5, 0, -2), (1.5, 0, 2), (1.5, 2, 2), (1.5, 2, -2)), (5.0, 1.0, 0.0))
+    objects = [("floor", floor, 0), ("mirror", mirror_quad, 1)]
+    mats = [diffuse("floor", (0.8, 0.8, 0.8)), mirror("mirror", 0.9)]
+    lights = [{"name": "lamp", "type": "point", "intensity": 100.0}]
+    light_nodes = [{"name": "lamp", "translation": [0.0, 1.0, 0.0], "extensions": {"KHR_lights_punctual": {"light": 0}}}]
+    showcase("debug/mirror_floor.gltf", objects, mats, lights, light_nodes, (1.0, 3.0, 0.3 + 1e-3), (1.0, 0.0, 0.3), 0.3)
+
+
 if __name__ == "__main__":
     shadows_room()
     strip_and_fan()
@@ -582,4 +596,5 @@ if __name__ == "__main__":
     pool_caustics()
     glass_sphere_caustic()
     micro_gobo()
+    debug_mirror_floor()
     mirror_corridor()

@@ -35,8 +35,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   options.max_depth = 4;
   options.min_flux = 1e-4;
   options.kernel = (data[0] / std::size(kAllDegenerateKinds)) % 4 == 0 ? Kernel::Exact : Kernel::Filtered;
-  options.on_split = [](const Beam& beam, std::span<const int>, const SplitResult& split) {
-    if (!(partition_error(split, beam) <= 1e-6)) std::abort();
+  options.on_split = [](const SplitEvent& event) {
+    if (!(partition_error(event.split, event.beam) <= 1e-6)) std::abort();
   };
   const LightTransport t = trace_lights(scene, options);
   const LedgerEntry e = t.ledger.total();

@@ -14,6 +14,7 @@ add_library(frustra SHARED
   src/scene.cpp
   src/scene_generator.cpp
   src/gltf_loader.cpp
+  src/beam_mesh.cpp
   src/bvh.cpp
   src/lights.cpp
   src/optics.cpp

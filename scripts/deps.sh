@@ -6,7 +6,7 @@ FRUSTRA_PACKAGES=(
   build-essential cmake ninja-build pkg-config
   libcgal-dev libgmp-dev libmpfr-dev libglm-dev libopenexr-dev libimath-dev
   libtinygltf-dev nlohmann-json3-dev libstb-dev libboost-dev libtbb-dev
-  libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev libfmt-dev
+  libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev libfmt-dev libtinyobjloader-dev
   clang libclang-rt-14-dev
 )
 missing=()

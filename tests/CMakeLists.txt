@@ -16,13 +16,16 @@ add_executable(frustra_tests
   medium_test.cpp
   texture_test.cpp
   degeneracy_test.cpp
-  scene_generator_test.cpp)
+  scene_generator_test.cpp
+  debug_test.cpp)
 find_package(nlohmann_json CONFIG REQUIRED)
-target_link_libraries(frustra_tests PRIVATE frustra::frustra GTest::gtest_main nlohmann_json::nlohmann_json)
+find_package(tinyobjloader CONFIG REQUIRED)
+target_link_libraries(frustra_tests PRIVATE frustra::frustra GTest::gtest_main nlohmann_json::nlohmann_json
+  tinyobjloader::tinyobjloader_double)
 target_include_directories(frustra_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(frustra_tests PRIVATE -Wall -Wextra)
 target_compile_definitions(frustra_tests PRIVATE FRUSTRA_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
-  FRUSTRA_RENDER_BIN="$<TARGET_FILE:frustra-render>")
+  FRUSTRA_RENDER_BIN="$<TARGET_FILE:frustra-render>" FRUSTRA_DEBUG_BIN="$<TARGET_FILE:frustra-debug>")
 gtest_discover_tests(frustra_tests DISCOVERY_TIMEOUT 60)
 
 # The app on bad input: each case must exit non-zero (not by a signal) with a
@@ -69,6 +72,21 @@ fuzzgen_bad_input(unknown_kind "--kind: .*not in" --seed 1 --kind cubes -o ${CMA
 fuzzgen_bad_input(no_seed "--seed is required" --kind soup -o ${CMAKE_CURRENT_BINARY_DIR}/gen.gltf)
 fuzzgen_bad_input(bad_seed "--seed" --seed minus-one -o ${CMAKE_CURRENT_BINARY_DIR}/gen.gltf)
 fuzzgen_bad_input(unwritable_output "cannot write" --seed 1 -o /nonexistent/dir/gen.gltf)
+
+# frustra-debug on bad input and options.
+set(DEBUGAPP $<TARGET_FILE:frustra-debug>)
+set(DEBUG_SCENE ${PROJECT_SOURCE_DIR}/data/debug/mirror_floor.gltf)
+set(DEBUG_OUT ${CMAKE_CURRENT_BINARY_DIR}/debug_bad.obj)
+function(debug_bad_input name pattern)
+  add_test(NAME debug.bad_input.${name} COMMAND bash ${CHECK} "${pattern}" ${DEBUGAPP} ${ARGN} -q)
+endfunction()
+debug_bad_input(missing_scene "no such file" ${BAD}/does_not_exist.gltf --obj ${DEBUG_OUT})
+debug_bad_input(no_obj "--obj is required" ${DEBUG_SCENE})
+debug_bad_input(unknown_kind "--kinds: unknown kind 'mirrors'" ${DEBUG_SCENE} --obj ${DEBUG_OUT} --kinds primary,mirrors)
+debug_bad_input(light_out_of_range "--light 3: the scene has 1 lights" ${DEBUG_SCENE} --obj ${DEBUG_OUT} --light 3)
+debug_bad_input(bad_pixel "--pixel 12: expected X,Y" ${DEBUG_SCENE} --obj ${DEBUG_OUT} --pixel 12)
+debug_bad_input(pixel_outside "--pixel 700,10: outside the 640x427 image" ${DEBUG_SCENE} --obj ${DEBUG_OUT} --pixel 700,10)
+debug_bad_input(unwritable_obj "cannot write" ${DEBUG_SCENE} --obj /nonexistent/dir/tree.obj)
 
 # The installed package works for a program outside the tree.
 add_test(NAME package.find_package

@@ -254,7 +254,10 @@ Audit audit(const Scene& scene, Kernel kernel, int max_depth) {
   options.threads = 1;
   options.max_depth = max_depth;
   int refereed = 0;
-  options.on_split = [&](const Beam& beam, std::span<const int> candidates, const SplitResult& split) {
+  options.on_split = [&](const SplitEvent& event) {
+    const Beam& beam = event.beam;
+    const SplitResult& split = event.split;
+    const std::span<const int> candidates = event.candidates;
     a.worst_partition = std::max(a.worst_partition, std::isfinite(partition_error(split, beam)) ? partition_error(split, beam) : 1e300);
     a.worst_overlap = std::max(a.worst_overlap, max_overlap(split, beam));
     for (const Fragment& f : split.fragments)

@@ -20,8 +20,10 @@ TEST(SceneGenerator, EveryKindWritesValidScenes) {
       ASSERT_NO_THROW(scene = load_gltf_from_memory(gltf, "generated", ".", {LightUnits::Radiometric}))
           << to_string(kind) << " seed " << seed;
       EXPECT_EQ(scene.lights.size() >= 1, true);
+      // Small trees: this is about the files, and it also runs under the sanitizers.
       TraceOptions options;
-      options.max_depth = 6;
+      options.max_depth = 3;
+      options.min_flux = 1e-4;
       options.threads = 1;
       const LightTransport t = trace_lights(scene, options);
       EXPECT_LE(t.ledger.total().rel_imbalance(), 1e-12) << to_string(kind) << " seed " << seed;
@@ -49,7 +51,8 @@ TEST(SceneGenerator, ScenesAreDegenerate) {
     const Scene scene =
         load_gltf_from_memory(generate_degenerate_gltf(kind, choices), "generated", ".", {LightUnits::Radiometric});
     TraceOptions options;
-    options.max_depth = 4;
+    options.max_depth = 3;
+    options.min_flux = 1e-4;
     const LightTransport t = trace_lights(scene, options);
     zeros += t.stats.predicate_zeros;
     calls += t.stats.predicate_calls;

@@ -84,24 +84,38 @@ std::span<const std::uint32_t> FootprintIndex::candidates(const TriangleIndex& t
   return std::span(t.cell_items).subspan(t.cell_start[c], t.cell_start[c + 1] - t.cell_start[c]);
 }
 
-Spectrum FootprintIndex::irradiance(const Scene& scene, int tri, const Vec3& x, bool front) const {
-  Spectrum e(0.0);
-  if (!footprints_ || tri < 0 || std::size_t(tri) >= by_triangle_.size()) return e;
-  const Vec3 n = scene.triangles[tri].normal();
-  const double n_len = glm::length(n);
+template <class Visit>
+void FootprintIndex::for_each_lighting(int tri, const Vec3& x, bool front, Visit&& visit) const {
+  if (!footprints_ || tri < 0 || std::size_t(tri) >= by_triangle_.size()) return;
   for (std::uint32_t i : candidates(by_triangle_[tri], x)) {
     const Footprint& f = (*footprints_)[i];
     if (f.front != front || !inside(padded_[i], x)) continue;
     if (!cone_contains_half_open(f.beam_section, f.apex, x)) continue;
-    bool inside = false;
     for (const ConvexPolygon& piece : f.pieces)
-      if ((inside = cone_contains(piece, f.apex, x))) break;
-    if (!inside) continue;
+      if (cone_contains(piece, f.apex, x)) {
+        visit(i, f);
+        break;
+      }
+  }
+}
+
+std::vector<std::uint32_t> FootprintIndex::lighting(int tri, const Vec3& x, bool front) const {
+  std::vector<std::uint32_t> out;
+  for_each_lighting(tri, x, front, [&](std::uint32_t i, const Footprint&) { out.push_back(i); });
+  return out;
+}
+
+Spectrum FootprintIndex::irradiance(const Scene& scene, int tri, const Vec3& x, bool front) const {
+  Spectrum e(0.0);
+  if (tri < 0 || std::size_t(tri) >= scene.triangles.size()) return e;
+  const Vec3 n = scene.triangles[tri].normal();
+  const double n_len = glm::length(n);
+  for_each_lighting(tri, x, front, [&](std::uint32_t, const Footprint& f) {
     const Spectrum medium =
         f.medium_entry ? transmittance(f.extinction, path_in_medium(f.apex, *f.medium_entry, x)) : Spectrum(1.0);
     if (f.apex.at_infinity) {
       e += f.intensity * medium * (std::abs(glm::dot(n, f.apex.p)) / n_len);
-      continue;
+      return;
     }
     const Vec3 d = x - f.apex.p;
     const double r2 = glm::dot(d, d);
@@ -109,7 +123,7 @@ Spectrum FootprintIndex::irradiance(const Scene& scene, int tri, const Vec3& x, 
     const double cos_theta = std::abs(glm::dot(n, d)) / (n_len * r);
     const double fall = f.axis ? scene.lights[f.light].falloff(d / r, *f.axis) : 1.0;
     e += f.intensity * medium * (fall * cos_theta / r2);
-  }
+  });
   return e;
 }
 

@@ -51,14 +51,15 @@ struct BeamResult {
 };
 
 // The children of a beam with too many candidates: its section subdivided
-// (see polygon.h). They keep the beam's id: quartering is how the split bounds
-// its work, not a new generation of light. Neighbouring beams cut a shared side
+// (see polygon.h). They keep the beam's generation and parent: quartering is how
+// the split bounds its work, not a new generation of light. Neighbouring beams cut a shared side
 // at the same midpoint, so their children still share sides bit for bit.
 std::vector<Beam> subdivide(const Beam& beam) {
   std::vector<Beam> children;
   const double whole = beam_measure(beam.base(), beam.apex);
   for (ConvexPolygon& piece : subdivide(beam.base())) {
     Beam c = beam;
+    c.id = beam.id + ".q" + std::to_string(children.size());
     c.corners = std::move(piece.v);
     c.subdivision = beam.subdivision + 1;
     if (whole > 0.0) c.share = beam.share * beam_measure(c.base(), c.apex) / whole;
@@ -217,8 +218,6 @@ class LightPass {
     const double m = measure(child, child.base());
     if (!(m > 0.0)) return false;
     child.intensity = kept / m;
-    child.id = parent.id;
-    child.parent = parent.id;
     child.generation = parent.generation + 1;
     child.kind = kind;
     children.push_back(std::move(child));
@@ -454,8 +453,15 @@ class LightPass {
 
   void split_and_book(const Beam& beam, const std::vector<int>& candidates, BeamResult& out,
                       std::vector<Beam>& reflected) {
+    const PredicateStats before = predicate_stats();
     SplitResult split = split_beam(scene_.triangles, candidates, beam);
-    if (options_.on_split) options_.on_split(beam, candidates, split);
+    PredicateStats in_split = predicate_stats();
+    in_split.calls -= before.calls;
+    in_split.filter_failures -= before.filter_failures;
+    in_split.zero_results -= before.zero_results;
+    // Booking moves fragments into footprints: an observer sees a copy.
+    std::optional<SplitResult> observed;
+    if (options_.on_split) observed = split;
     out.stats.beams = 1;
     out.stats.candidates = split.candidates;
     out.stats.fragments = split.fragments.size();
@@ -507,6 +513,11 @@ class LightPass {
       }
       finished += book_in_medium(beam, frag, flux, scale, out, reflected, current);
     }
+    for (std::size_t i = 0; i < reflected.size(); ++i) {
+      reflected[i].id = beam.id + "." + std::to_string(i);
+      reflected[i].parent = beam.id;
+    }
+    if (observed) options_.on_split({beam, candidates, *observed, out.ledger, reflected, in_split});
     if (options_.progress && total_flux_ > 0.0) {
       const double done = done_.fetch_add(finished) + finished;
       options_.progress(std::min(1.0, done / total_flux_));
@@ -551,7 +562,7 @@ LightTransport trace_lights(const Scene& scene, const TraceOptions& options) {
     light_flux.push_back(sum(entry.emitted));
     out.ledger.lights.push_back(entry);
   }
-  for (std::size_t i = 0; i < beams.size(); ++i) beams[i].id = std::int64_t(i);
+  for (std::size_t i = 0; i < beams.size(); ++i) beams[i].id = std::to_string(i);
 
   LightPass pass(scene, options, light_flux);
   std::vector<BeamResult> results(beams.size());

@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace frustra {
@@ -45,8 +46,12 @@ struct Beam {
   // it), so that the falloff of a direction w here is f(axis . w). None when
   // the intensity is uniform over the beam (point lights, refracted beams).
   std::optional<Vec3> axis;
-  std::int64_t id = 0;
-  std::int64_t parent = -1;
+  // Where the beam is in the tree, as a path: the primary beam's index, then
+  // per generation the child's index among its parent's children, and "q<i>"
+  // per quartering ("3.q1.0": the first child of the second quarter of primary
+  // beam 3). Unique, and the same whatever the number of threads.
+  std::string id;
+  std::string parent;  // the beam whose fragment spawned this one; empty for primary beams
   int generation = 0;   // depth in the beam tree (primary = 0)
   int subdivision = 0;  // times the beam was quartered to limit its candidates
   // The fraction of the unquartered beam this quarter covers: its fragments

@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <optional>
 #include <span>
+#include <string>
 #include <vector>
 
 namespace frustra {
@@ -26,7 +27,7 @@ struct Scene;
 struct Footprint {
   int triangle = -1;
   int light = 0;
-  std::int64_t beam = 0;
+  std::string beam;  // the id of the beam that deposited it (see Beam::id)
   bool front = true;                  // which side of the triangle the light reached
   Apex apex;
   ConvexPolygon beam_section;         // the beam's corners, for the half-open rule
@@ -52,7 +53,13 @@ class FootprintIndex {
   // beam, the pieces on a triangle are tested as closed sets and counted once.
   Spectrum irradiance(const Scene& scene, int tri, const Vec3& x, bool front) const;
 
+  // The footprints (indices into the vector given) whose light reaches x on
+  // that side of `tri`: the ones irradiance() sums.
+  std::vector<std::uint32_t> lighting(int tri, const Vec3& x, bool front) const;
+
  private:
+  template <class Visit>
+  void for_each_lighting(int tri, const Vec3& x, bool front, Visit&& visit) const;
   // The footprints of one triangle; with many of them, a uniform grid over the
   // triangle's projection onto its dominant coordinate plane lists, per cell,
   // those whose (padded) boxes reach it.

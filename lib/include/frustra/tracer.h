@@ -7,6 +7,7 @@
 #include "frustra/footprints.h"
 #include "frustra/kernel.h"
 #include "frustra/ledger.h"
+#include "frustra/predicates.h"
 #include "frustra/scene.h"
 #include "frustra/spectrum.h"
 #include "frustra/splitter.h"
@@ -49,10 +50,22 @@ struct TraceOptions {
   Kernel kernel = Kernel::Filtered;
   // Called with the fraction of emitted flux traced so far, from any thread.
   std::function<void(double)> progress;
-  // Called after each beam is split, with the candidates it was split against
-  // and the result, from any thread: for checks (bench/robustness) and tools
-  // that show the beam tree.
-  std::function<void(const Beam&, std::span<const int>, const SplitResult&)> on_split;
+  // Called after each beam is split and booked, from any thread: for checks
+  // (bench/robustness) and tools that show the beam tree (frustra-debug).
+  std::function<void(const struct SplitEvent&)> on_split;
+};
+
+// What the light pass did with one beam.
+struct SplitEvent {
+  const Beam& beam;
+  std::span<const int> candidates;  // the triangles it was split against
+  const SplitResult& split;         // its fragments and escaped part
+  // What the split booked itself (its light, band by band): deposited,
+  // escaped, absorbed, and culled or truncated children; what it passed on is
+  // in `children`.
+  const LedgerEntry& booked;
+  std::span<const Beam> children;   // the reflected and refracted beams it spawned
+  PredicateStats predicates;        // the predicate calls of the split, and its exact fallbacks
 };
 
 // Bands for a scene when none are asked for: kDefaultSpectralBands spectral
