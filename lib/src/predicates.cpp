@@ -122,7 +122,7 @@ Sign orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
                            (std::abs(adxbdy) + std::abs(bdxady)) * std::abs(cdz);
   if (st.kernel == Kernel::Double) return naive_sign(st, -det);
   const double bound = kO3dBound * permanent;
-  if (std::isfinite(det) && permanent > kUnderflowGuard) {
+  if (permanent > kUnderflowGuard) {  // NaN and infinities fail the comparisons below
     if (det > bound) return Sign::Negative;
     if (-det > bound) return Sign::Positive;
   }
