@@ -15,3 +15,8 @@ add_executable(frustra-debug frustra_debug.cpp progress.cpp)
 target_link_libraries(frustra-debug PRIVATE frustra::frustra CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(frustra-debug PRIVATE -Wall -Wextra)
 install(TARGETS frustra-debug RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+add_executable(frustra-merge frustra_merge.cpp)
+target_link_libraries(frustra-merge PRIVATE frustra::frustra CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_options(frustra-merge PRIVATE -Wall -Wextra)
+install(TARGETS frustra-merge RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <sstream>
 
 namespace {
 
@@ -82,6 +83,19 @@ int main(int argc, char** argv) {
                  "constructions in the splitter too, slower) or double (naive doubles, for comparison "
                  "only: wrong on degenerate scenes)")
       ->check(CLI::IsMember({"double", "filtered", "exact"}))->capture_default_str();
+  std::string shard_text;
+  cli.add_option("--shard", shard_text, "K/N: trace only the K-th (from 0) of N deterministic parts of the "
+                                        "primary beams; frustra-merge sums the parts' images and ledgers")
+      ->check(CLI::Validator(
+          [&trace](std::string& text) -> std::string {
+            std::istringstream in(text);
+            char slash = 0;
+            if (!(in >> trace.shard >> slash >> trace.shards) || slash != '/' || !in.eof() || trace.shards < 1 ||
+                trace.shard < 0 || trace.shard >= trace.shards)
+              return "expected K/N with 0 <= K < N";
+            return "";
+          },
+          "K/N"));
   cli.add_flag("-q,--quiet", quiet, "no progress bars");
   if (const auto status = frustra::app::parse_command_line(cli, argc, argv)) return *status;
 

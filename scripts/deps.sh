@@ -7,7 +7,7 @@ FRUSTRA_PACKAGES=(
   libcgal-dev libgmp-dev libmpfr-dev libglm-dev libopenexr-dev libimath-dev
   libtinygltf-dev nlohmann-json3-dev libstb-dev libboost-dev libtbb-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev libfmt-dev libtinyobjloader-dev
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev parallel
 )
 missing=()
 for p in "${FRUSTRA_PACKAGES[@]}"; do

@@ -17,7 +17,8 @@ add_executable(frustra_tests
   texture_test.cpp
   degeneracy_test.cpp
   scene_generator_test.cpp
-  debug_test.cpp)
+  debug_test.cpp
+  shard_test.cpp)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(tinyobjloader CONFIG REQUIRED)
 target_link_libraries(frustra_tests PRIVATE frustra::frustra GTest::gtest_main nlohmann_json::nlohmann_json
@@ -25,7 +26,8 @@ target_link_libraries(frustra_tests PRIVATE frustra::frustra GTest::gtest_main n
 target_include_directories(frustra_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(frustra_tests PRIVATE -Wall -Wextra)
 target_compile_definitions(frustra_tests PRIVATE FRUSTRA_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
-  FRUSTRA_RENDER_BIN="$<TARGET_FILE:frustra-render>" FRUSTRA_DEBUG_BIN="$<TARGET_FILE:frustra-debug>")
+  FRUSTRA_RENDER_BIN="$<TARGET_FILE:frustra-render>" FRUSTRA_DEBUG_BIN="$<TARGET_FILE:frustra-debug>"
+  FRUSTRA_MERGE_BIN="$<TARGET_FILE:frustra-merge>")
 gtest_discover_tests(frustra_tests DISCOVERY_TIMEOUT 60)
 
 # The app on bad input: each case must exit non-zero (not by a signal) with a
@@ -61,6 +63,8 @@ bad_input(negative_dispersion "materials\\[0\\]: KHR_materials_dispersion.disper
 bad_input(too_few_bands "spectral" ${PROJECT_SOURCE_DIR}/data/refs/s1_plane_point.gltf -o ${OUT} --spectral 2)
 bad_input(rgb_and_spectral "excludes" ${PROJECT_SOURCE_DIR}/data/refs/s1_plane_point.gltf -o ${OUT} --rgb --spectral 8)
 bad_input(unwritable_output "cannot write" ${PROJECT_SOURCE_DIR}/data/refs/s1_plane_point.gltf -o /nonexistent/dir/x.exr)
+bad_input(shard_out_of_range "--shard: expected K/N with 0 <= K < N" ${PROJECT_SOURCE_DIR}/data/refs/s1_plane_point.gltf -o ${OUT} --shard 4/4)
+bad_input(shard_not_a_fraction "--shard: expected K/N" ${PROJECT_SOURCE_DIR}/data/refs/s1_plane_point.gltf -o ${OUT} --shard two)
 bad_input(unknown_kernel "--kernel: .*not in" ${PROJECT_SOURCE_DIR}/data/refs/s1_plane_point.gltf -o ${OUT} --kernel float)
 
 # frustra-fuzzgen on bad options.
@@ -92,3 +96,9 @@ debug_bad_input(unwritable_obj "cannot write" ${DEBUG_SCENE} --obj /nonexistent/
 add_test(NAME package.find_package
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check.sh ${PROJECT_BINARY_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/consumer_work ${PROJECT_SOURCE_DIR}/data/scenes/default.gltf)
+
+# frustra-merge on bad input.
+set(MERGE $<TARGET_FILE:frustra-merge>)
+add_test(NAME merge.bad_input.missing_image COMMAND bash ${CHECK} "does_not_exist.exr" ${MERGE} ${BAD}/does_not_exist.exr -o ${CMAKE_CURRENT_BINARY_DIR}/merged.exr)
+add_test(NAME merge.bad_input.ledgers_without_output COMMAND bash ${CHECK} "--ledgers and --ledger-json go together"
+  ${MERGE} ${BAD}/does_not_exist.exr -o ${CMAKE_CURRENT_BINARY_DIR}/merged.exr --ledgers a.json)

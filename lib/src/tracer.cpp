@@ -17,6 +17,7 @@
 #include <cmath>
 #include <chrono>
 #include <mutex>
+#include <stdexcept>
 
 namespace frustra {
 namespace {
@@ -540,6 +541,9 @@ Bands default_bands(const Scene& scene) {
 }
 
 LightTransport trace_lights(const Scene& scene, const TraceOptions& options) {
+  if (options.shards < 1 || options.shard < 0 || options.shard >= options.shards)
+    throw std::invalid_argument("shard " + std::to_string(options.shard) + " of " + std::to_string(options.shards) +
+                                ": need 0 <= shard < shards");
   const auto start = std::chrono::steady_clock::now();
   std::optional<tbb::global_control> threads;
   if (options.threads > 0)
@@ -563,6 +567,18 @@ LightTransport trace_lights(const Scene& scene, const TraceOptions& options) {
     out.ledger.lights.push_back(entry);
   }
   for (std::size_t i = 0; i < beams.size(); ++i) beams[i].id = std::to_string(i);
+  if (options.shards > 1) {
+    std::vector<Beam> part;
+    for (LedgerEntry& e : out.ledger.lights) e.emitted = Spectrum(0.0);
+    for (std::size_t i = 0; i < beams.size(); ++i) {
+      if (int(i % std::size_t(options.shards)) != options.shard) continue;
+      const Beam& b = beams[i];
+      out.ledger.lights[b.light].emitted +=
+          b.intensity * falloff_measure(scene.lights[b.light], b.axis, b.base(), b.apex);
+      part.push_back(b);
+    }
+    beams = std::move(part);
+  }
 
   LightPass pass(scene, options, light_flux);
   std::vector<BeamResult> results(beams.size());

@@ -46,6 +46,12 @@ struct TraceOptions {
   int max_candidates = 24;
   int max_subdivision = 10;
   int threads = 0;  // 0: all cores
+  // Trace only part `shard` of `shards` deterministic parts: the primary beams
+  // whose index i has i % shards == shard (their ids stay those of the whole
+  // pass). Each light's emitted flux is then what its traced primary beams
+  // carry, and culling is judged against the whole light, so the parts of a
+  // sharded pass add up to the whole one (see frustra-merge).
+  int shard = 0, shards = 1;
   // How predicates decide and the splitter constructs (see kernel.h).
   Kernel kernel = Kernel::Filtered;
   // Called with the fraction of emitted flux traced so far, from any thread.

@@ -1,0 +1,87 @@
+// Shards: the parts of a sharded light pass add up to the whole pass, per
+// pixel to 1e-12 (in memory, in double), and the apps' path (GNU parallel,
+// frustra-render --shard, frustra-merge) to the float precision of OpenEXR.
+#include "frustra/gltf_loader.h"
+#include "frustra/image_io.h"
+#include "frustra/renderer.h"
+#include "frustra/tracer.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <string>
+
+namespace frustra {
+namespace {
+
+const std::string kScene = std::string(FRUSTRA_DATA_DIR) + "/scenes/shadows_room.gltf";
+
+Film render(const Scene& scene, const LightTransport& t) {
+  const FootprintIndex index(t.footprints, scene.triangles);
+  RenderOptions options;
+  options.width = 160;
+  options.spp = 4;
+  return render_camera(scene, index, options);
+}
+
+TEST(Shards, FourShardsAddUpToTheWhole) {
+  const Scene scene = load_gltf(kScene);
+  const LightTransport whole = trace_lights(scene);
+  const Film full = render(scene, whole);
+  Film total(full.width, full.height);
+  LedgerEntry ledger;
+  for (int k = 0; k < 4; ++k) {
+    TraceOptions options;
+    options.shard = k;
+    options.shards = 4;
+    const LightTransport part = trace_lights(scene, options);
+    EXPECT_LT(part.ledger.total().rel_imbalance(), 1e-12);
+    EXPECT_GT(part.stats.beams, 0u);
+    ledger += part.ledger.total();
+    const Film f = render(scene, part);
+    for (std::size_t i = 0; i < total.pixels.size(); ++i) total.pixels[i] += f.pixels[i];
+  }
+  for (std::size_t i = 0; i < total.pixels.size(); ++i)
+    for (int c = 0; c < 3; ++c) ASSERT_LE(std::abs(total.pixels[i][c] - full.pixels[i][c]), 1e-12 * std::abs(full.pixels[i][c])) << i;
+  const LedgerEntry w = whole.ledger.total();
+  EXPECT_NEAR(sum(ledger.emitted), sum(w.emitted), 1e-12 * sum(w.emitted));
+  EXPECT_NEAR(sum(ledger.deposited), sum(w.deposited), 1e-12 * sum(w.deposited));
+}
+
+TEST(Shards, BadShardsAreErrors) {
+  const Scene scene = load_gltf(kScene);
+  TraceOptions options;
+  options.shard = 4;
+  options.shards = 4;
+  EXPECT_THROW(trace_lights(scene, options), std::invalid_argument);
+  options.shard = 0;
+  options.shards = 0;
+  EXPECT_THROW(trace_lights(scene, options), std::invalid_argument);
+}
+
+// The README's GNU parallel one-liner, then frustra-merge; the merged image
+// equals a single render to the precision of EXR's 32-bit floats.
+TEST(Shards, GnuParallelShardsMergeToTheWhole) {
+  const std::string dir = ::testing::TempDir() + "frustra_shards_";
+  const std::string render = FRUSTRA_RENDER_BIN, merge = FRUSTRA_MERGE_BIN;
+  const std::string common = " -w 160 -s 4 -t 1 -q";
+  ASSERT_EQ(std::system(("parallel " + render + " " + kScene + " -o " + dir + "{}.exr --ledger-json " + dir +
+                         "{}.json --shard {}/4" + common + " ::: 0 1 2 3")
+                            .c_str()),
+            0);
+  ASSERT_EQ(std::system((merge + " " + dir + "0.exr " + dir + "1.exr " + dir + "2.exr " + dir + "3.exr -o " + dir +
+                         "merged.exr --ledgers " + dir + "0.json " + dir + "1.json " + dir + "2.json " + dir +
+                         "3.json --ledger-json " + dir + "merged.json")
+                            .c_str()),
+            0);
+  ASSERT_EQ(std::system((render + " " + kScene + " -o " + dir + "whole.exr" + common).c_str()), 0);
+  const Film merged = read_exr(dir + "merged.exr"), whole = read_exr(dir + "whole.exr");
+  ASSERT_EQ(merged.pixels.size(), whole.pixels.size());
+  for (std::size_t i = 0; i < whole.pixels.size(); ++i)
+    for (int c = 0; c < 3; ++c)
+      ASSERT_LE(std::abs(merged.pixels[i][c] - whole.pixels[i][c]), 1e-6 * std::abs(whole.pixels[i][c]) + 1e-30) << i;
+}
+
+}  // namespace
+}  // namespace frustra
