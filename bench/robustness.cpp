@@ -51,7 +51,6 @@ struct Outcome {
   double worst_partition = 0.0, worst_overlap = 0.0, imbalance = 0.0;
 };
 
-bool finite(const Spectrum& s) { return std::isfinite(s.x) && std::isfinite(s.y) && std::isfinite(s.z); }
 
 // Runs in the child.
 Outcome trace_and_check(const std::string& gltf, Kernel kernel, int max_depth) {

@@ -14,13 +14,7 @@
 #include <cstdio>
 #include <cstdlib>
 
-namespace {
-
 using namespace frustra;
-
-bool finite(const Spectrum& s) { return std::isfinite(s.x + s.y + s.z); }
-
-}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size == 0) return 0;

@@ -241,7 +241,6 @@ struct Audit {
   bool finite = true;
 };
 
-bool finite(const Spectrum& s) { return std::isfinite(s.x) && std::isfinite(s.y) && std::isfinite(s.z); }
 
 // The exact referee re-splits every beam exactly: bounded, as a mirror loop has
 // many beams.

@@ -495,10 +495,13 @@ class LightPass {
       finished = sum(beam.intensity) * carried;
     }
     const double scale = parts > 0.0 ? carried / parts : 1.0;
-    // Reported as the audits measure it (splitter.h): for a needle, relative to its width squared.
-    out.stats.max_partition_error =
-        std::max(out.stats.max_partition_error,
-                 std::abs(scale - 1.0) * beam_measure(beam.base(), beam.apex) / measure_scale(beam));
+    // Reported as the audits measure it (splitter.h): for a needle, relative to
+    // its width squared. That is at most |scale - 1|, so it is worked out only
+    // when it may raise the maximum.
+    if (std::abs(scale - 1.0) > out.stats.max_partition_error)
+      out.stats.max_partition_error =
+          std::max(out.stats.max_partition_error,
+                   std::abs(scale - 1.0) * beam_measure(beam.base(), beam.apex) / measure_scale(beam));
     for (const Spectrum& f : escaped_flux) {
       out.ledger.escaped += f * scale;
       finished += sum(f) * scale;

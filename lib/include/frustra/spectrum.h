@@ -11,6 +11,8 @@
 // into spectral colours that add back up to white.
 #pragma once
 
+#include <cmath>
+
 #include "frustra/math.h"
 
 #include <vector>
@@ -20,6 +22,8 @@ namespace frustra {
 using Spectrum = glm::dvec3;
 
 inline double sum(const Spectrum& s) { return s.x + s.y + s.z; }
+// No channel NaN or infinite.
+inline bool finite(const Spectrum& s) { return std::isfinite(s.x) && std::isfinite(s.y) && std::isfinite(s.z); }
 
 struct Bands {
   std::vector<double> wavelength;  // nm: where each band's ior is taken
