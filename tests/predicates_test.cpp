@@ -107,6 +107,46 @@ TEST(Predicates, ApexAtInfinityIsExactOnDegenerateInput) {
   }
 }
 
+// A prepared plane gives orient3d's sign on every input, including the ones
+// its filter must pass on: points on and rounding-near the plane, planes
+// through nearly coincident points, far apexes and apexes at infinity; and it
+// certifies the short-edge planes that orient3d's own filter cannot.
+TEST(Predicates, PreparedOrientationAgreesWithOrient3d) {
+  std::mt19937_64 rng(29);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  auto point = [&] { return Vec3(u(rng), u(rng), u(rng)); };
+  int zeros = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const int kind = k % 4;
+    const Apex a = kind == 3 ? Apex::infinite(point()) : Apex(point() * (kind == 2 ? 1e6 : 3.0));
+    const Vec3 b = point();
+    // A short edge (nearly coincident points) half the time.
+    const Vec3 c = k % 2 ? b + point() * std::ldexp(1.0, -40) : point();
+    const PreparedOrientation p = prepare_orientation(a, b, c);
+    for (int j = 0; j < 8; ++j) {
+      Vec3 x = point();
+      if (j >= 4) x = b + (c - b) * double(j - 3);  // on the edge's line: on the plane, or rounding-near
+      const Sign expected = orient3d(a, b, c, x);
+      zeros += expected == Sign::Zero;
+      ASSERT_EQ(orient3d(p, a, b, c, x), expected) << k << " " << j;
+    }
+  }
+  EXPECT_GT(zeros, 1000);  // the degenerate cases were exercised
+
+  // A 2^-40 edge and a point 0.5 m from it, 1e-7 m off its plane: orient3d's
+  // rows (from that point) cancel, the prepared rows do not.
+  const Apex a(Vec3(0.3, 1.1, -0.2));
+  const Vec3 b(0.25, 0.0, 0.5), c = b + Vec3(std::ldexp(1.0, -40), 0.0, 0.0);
+  const Vec3 x = b + glm::normalize(b - a.p) * 0.5 + glm::normalize(glm::cross(b - a.p, c - b)) * 1e-7;
+  const PreparedOrientation p = prepare_orientation(a, b, c);
+  const PredicateStats before = predicate_stats();
+  EXPECT_EQ(orient3d(p, a, b, c, x), Sign::Positive);
+  EXPECT_EQ(orient3d(a, b, c, x), Sign::Positive);
+  const PredicateStats after = predicate_stats();
+  EXPECT_EQ(after.calls - before.calls, 2u);
+  EXPECT_EQ(after.filter_failures - before.filter_failures, 1u);  // only orient3d's own
+}
+
 TEST(Predicates, Collinear) {
   EXPECT_TRUE(collinear({0, 0, 0}, {1, 1, 1}, {3, 3, 3}));
   EXPECT_FALSE(collinear({0, 0, 0}, {1, 1, 1}, {3, 3, 3.0000000000001}));

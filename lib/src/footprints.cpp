@@ -42,9 +42,18 @@ FootprintIndex::FootprintIndex(const std::vector<Footprint>& footprints,
                                std::span<const Triangle> triangles)
     : footprints_(&footprints), by_triangle_(triangles.size()) {
   padded_.reserve(footprints.size());
+  first_plane_.reserve(footprints.size());
   for (std::size_t i = 0; i < footprints.size(); ++i) {
-    by_triangle_[footprints[i].triangle].all.push_back(std::uint32_t(i));
-    padded_.push_back(padded(footprints[i].bounds));
+    const Footprint& f = footprints[i];
+    by_triangle_[f.triangle].all.push_back(std::uint32_t(i));
+    padded_.push_back(padded(f.bounds));
+    first_plane_.push_back(planes_.size());
+    auto prepare = [&](const ConvexPolygon& poly) {
+      for (std::size_t k = 0; k < poly.v.size(); ++k)
+        planes_.push_back(prepare_orientation(f.apex, poly.v[k], poly.v[(k + 1) % poly.v.size()]));
+    };
+    prepare(f.beam_section);
+    for (const ConvexPolygon& piece : f.pieces) prepare(piece);
   }
   for (std::size_t t = 0; t < triangles.size(); ++t) {
     TriangleIndex& ti = by_triangle_[t];
@@ -90,12 +99,16 @@ void FootprintIndex::for_each_lighting(int tri, const Vec3& x, bool front, Visit
   for (std::uint32_t i : candidates(by_triangle_[tri], x)) {
     const Footprint& f = (*footprints_)[i];
     if (f.front != front || !inside(padded_[i], x)) continue;
-    if (!cone_contains_half_open(f.beam_section, f.apex, x)) continue;
-    for (const ConvexPolygon& piece : f.pieces)
-      if (cone_contains(piece, f.apex, x)) {
-        visit(i, f);
-        break;
-      }
+    // A piece first: most points in the box are outside the footprint.
+    const PreparedOrientation* section = &planes_[first_plane_[i]];
+    const PreparedOrientation* plane = section + f.beam_section.v.size();
+    bool lit = false;
+    for (const ConvexPolygon& piece : f.pieces) {
+      if ((lit = cone_contains(piece, f.apex, x, plane))) break;
+      plane += piece.v.size();
+    }
+    const bool owned = lit && cone_contains_half_open(f.beam_section, f.apex, x, section);
+    if (owned) visit(i, f);
   }
 }
 

@@ -44,20 +44,28 @@ void orient_positive(ConvexPolygon& poly, const Apex& apex) {
   }
 }
 
-bool cone_contains(const ConvexPolygon& poly, const Apex& apex, const Vec3& x) {
-  const std::size_t n = poly.v.size();
-  for (std::size_t i = 0; i < n; ++i)
-    if (orient3d(apex, poly.v[i], poly.v[(i + 1) % n], x) == Sign::Negative) return false;
-  return n >= 3;
+namespace {
+Sign edge_side(const ConvexPolygon& poly, std::size_t i, const Apex& apex, const Vec3& x,
+               const PreparedOrientation* planes) {
+  const Vec3& a = poly.v[i];
+  const Vec3& b = poly.v[(i + 1) % poly.v.size()];
+  return planes ? orient3d(planes[i], apex, a, b, x) : orient3d(apex, a, b, x);
+}
+}  // namespace
+
+bool cone_contains(const ConvexPolygon& poly, const Apex& apex, const Vec3& x,
+                   const PreparedOrientation* planes) {
+  for (std::size_t i = 0; i < poly.v.size(); ++i)
+    if (edge_side(poly, i, apex, x, planes) == Sign::Negative) return false;
+  return poly.v.size() >= 3;
 }
 
-bool cone_contains_half_open(const ConvexPolygon& poly, const Apex& apex, const Vec3& x) {
+bool cone_contains_half_open(const ConvexPolygon& poly, const Apex& apex, const Vec3& x,
+                             const PreparedOrientation* planes) {
   const std::size_t n = poly.v.size();
   for (std::size_t i = 0; i < n; ++i) {
-    const Vec3& a = poly.v[i];
-    const Vec3& b = poly.v[(i + 1) % n];
-    const Sign s = orient3d(apex, a, b, x);
-    if (s == Sign::Negative || (s == Sign::Zero && !lex_less(a, b))) return false;
+    const Sign s = edge_side(poly, i, apex, x, planes);
+    if (s == Sign::Negative || (s == Sign::Zero && !lex_less(poly.v[i], poly.v[(i + 1) % n]))) return false;
   }
   return n >= 3;
 }

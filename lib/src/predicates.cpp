@@ -174,6 +174,33 @@ Sign orient3d(const Apex& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   return counted(st, from_cgal(CGAL::sign(det)));
 }
 
+PreparedOrientation prepare_orientation(const Apex& a, const Vec3& b, const Vec3& c) {
+  const Vec3 u = a.at_infinity ? a.p : b - a.p;
+  const Vec3 v = c - b;
+  PreparedOrientation p;
+  const double xy = u.x * v.y, yx = u.y * v.x, yz = u.y * v.z, zy = u.z * v.y, zx = u.z * v.x, xz = u.x * v.z;
+  p.minors = {yz - zy, zx - xz, xy - yx};
+  p.magnitudes = {std::abs(yz) + std::abs(zy), std::abs(zx) + std::abs(xz), std::abs(xy) + std::abs(yx)};
+  return p;
+}
+
+Sign orient3d(const PreparedOrientation& p, const Apex& a, const Vec3& b, const Vec3& c, const Vec3& x) {
+  ThreadState& st = state;
+  if (st.kernel != Kernel::Double) {
+    // det(u, v, x - o): o is a, or b for an apex at infinity.
+    const Vec3 w = x - (a.at_infinity ? b : a.p);
+    const double det = (w.x * p.minors.x + w.y * p.minors.y) + w.z * p.minors.z;
+    const double permanent =
+        (std::abs(w.x) * p.magnitudes.x + std::abs(w.y) * p.magnitudes.y) + std::abs(w.z) * p.magnitudes.z;
+    if (permanent > kUnderflowGuard) {  // NaN and infinities fail the comparisons
+      const double bound = kO3dBound * permanent;
+      if (det > bound) return ++st.stats.calls, Sign::Positive;
+      if (-det > bound) return ++st.stats.calls, Sign::Negative;
+    }
+  }
+  return orient3d(a, b, c, x);  // counts the call, and decides
+}
+
 Sign orient2d(double ax, double ay, double bx, double by, double cx, double cy) {
   ThreadState& st = state;
   ++st.stats.calls;

@@ -75,6 +75,10 @@ class FootprintIndex {
 
   const std::vector<Footprint>* footprints_ = nullptr;
   std::vector<Bounds3> padded_;  // per footprint
+  // Each footprint's edge planes prepared for the camera's many side tests:
+  // its section's edges, then its pieces' edges in order, from first_plane_[i].
+  std::vector<PreparedOrientation> planes_;
+  std::vector<std::size_t> first_plane_;
   std::vector<TriangleIndex> by_triangle_;
 };
 

@@ -62,14 +62,17 @@ void normalise_against(ConvexPolygon& poly, const Apex& apex);
 void orient_positive(ConvexPolygon& poly, const Apex& apex);
 
 // Whether the ray from `apex` through x passes through the polygon (positively
-// oriented and strictly convex), boundary included. Exact.
-bool cone_contains(const ConvexPolygon& poly, const Apex& apex, const Vec3& x);
+// oriented and strictly convex), boundary included. Exact. `planes`, if given,
+// are the polygon's edge planes (apex, v[i], v[i + 1]) prepared for many tests.
+bool cone_contains(const ConvexPolygon& poly, const Apex& apex, const Vec3& x,
+                   const PreparedOrientation* planes = nullptr);
 
 // The same with a half-open rule, for polygons that tile the directions about
 // `apex` (the sections of beams): a point exactly on a side plane belongs to the
 // polygon that owns that side, and of two polygons sharing a side exactly one
 // does, because the side's vertices come in opposite orders in the two. Exact.
-bool cone_contains_half_open(const ConvexPolygon& poly, const Apex& apex, const Vec3& x);
+bool cone_contains_half_open(const ConvexPolygon& poly, const Apex& apex, const Vec3& x,
+                             const PreparedOrientation* planes = nullptr);
 
 // Cuts a convex polygon into smaller convex pieces that tile it: a polygon
 // into the fan of triangles from its first vertex, a triangle into four through
