@@ -30,7 +30,7 @@ int main(int argc, char** argv) {
                "Traces every light as triangular beams split exactly against the scene,\n"
                "then renders the camera's view to OpenEXR (linear sRGB radiance)."};
   std::string scene_path, exr_path, png_path, camera, ledger_path;
-  int width = 640, spp = 16, threads = 0;
+  int width = 640, spp = 16, edge_spp = 64, threads = 0;
   double exposure = 0.0;
   bool quiet = false;
   cli.add_option("scene", scene_path, "glTF 2.0 scene (.gltf or .glb)")->required();
@@ -39,6 +39,9 @@ int main(int argc, char** argv) {
   cli.add_option("-w,--width", width, "image width in pixels; height = width / aspectRatio")
       ->check(CLI::Range(1, 65536))->capture_default_str();
   cli.add_option("-s,--spp", spp, "camera samples per pixel (a stratified grid)")
+      ->check(CLI::Range(1, 1 << 20))->capture_default_str();
+  auto* edge_option = cli.add_option("--edge-spp", edge_spp, "samples per pixel where a pixel's --spp samples did not all "
+                                         "meet the same surfaces and light (edges); not above --spp: off")
       ->check(CLI::Range(1, 1 << 20))->capture_default_str();
   cli.add_option("-c,--camera", camera, "camera (glTF camera or node name); default: the first");
   cli.add_option("--ledger-json", ledger_path, "write the light ledger and the pass's statistics as JSON here");
@@ -85,7 +88,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"double", "filtered", "exact"}))->capture_default_str();
   std::string shard_text;
   cli.add_option("--shard", shard_text, "K/N: trace only the K-th (from 0) of N deterministic parts of the "
-                                        "primary beams; frustra-merge sums the parts' images and ledgers")
+                                        "primary beams; frustra-merge sums the parts' images and ledgers (a part samples every pixel at --spp, "
+                                        "so that the parts sum to a render with --edge-spp 1)")
       ->check(CLI::Validator(
           [&trace](std::string& text) -> std::string {
             std::istringstream in(text);
@@ -98,6 +102,14 @@ int main(int argc, char** argv) {
           "K/N"));
   cli.add_flag("-q,--quiet", quiet, "no progress bars");
   if (const auto status = frustra::app::parse_command_line(cli, argc, argv)) return *status;
+  if (trace.shards > 1) {
+    // Which pixels are edges depends on all the light, which no part sees.
+    if (edge_option->count() > 0 && edge_spp > spp) {
+      std::cerr << "error: --edge-spp cannot be used with --shard: the parts must sample alike to sum to the whole\n";
+      return 2;
+    }
+    edge_spp = 1;
+  }
 
   try {
     const auto t_load = std::chrono::steady_clock::now();
@@ -123,11 +135,13 @@ int main(int argc, char** argv) {
     frustra::RenderOptions render;
     render.width = width;
     render.spp = spp;
+    render.edge_spp = edge_spp;
     render.camera = camera;
     render.threads = threads;
     render.kernel = trace.kernel;
-    int nx, ny;
+    int nx, ny, ex, ey;
     frustra::sample_grid(spp, nx, ny);
+    frustra::sample_grid(std::max(spp, edge_spp), ex, ey);
     if (nx * ny != spp)
       std::cerr << "warning: --spp " << spp << " is rendered as a " << nx << "x" << ny << " grid ("
                 << nx * ny << " samples per pixel)\n";
@@ -135,7 +149,8 @@ int main(int argc, char** argv) {
     render.progress = [&](double f) { camera_bar.update(f); };
     const auto t_cam = std::chrono::steady_clock::now();
     const frustra::FootprintIndex index(transport.footprints, scene.triangles);
-    const frustra::Film film = frustra::render_camera(scene, index, render);
+    frustra::CameraStats camera_stats;
+    const frustra::Film film = frustra::render_camera(scene, index, render, &camera_stats);
     camera_bar.finish();
     const double cam_s = seconds_since(t_cam);
 
@@ -147,12 +162,12 @@ int main(int argc, char** argv) {
     std::fprintf(stderr,
                  "frustra: %zu triangles, %llu beams split (%llu quartered, %llu reflected, %llu "
                  "refracted, depth %d), %llu fragments, %zu footprints; load %.2f s, light pass "
-                 "%.2f s, camera pass %.2f s (%dx%d, %d spp, %s)\n",
+                 "%.2f s, camera pass %.2f s (%dx%d, %d spp, %.1f%% of pixels at %d, %s)\n",
                  scene.triangles.size(), (unsigned long long)st.beams,
                  (unsigned long long)st.subdivided, (unsigned long long)st.reflected,
                  (unsigned long long)st.refracted, st.max_generation, (unsigned long long)st.fragments,
                  transport.footprints.size(), load_s, st.seconds, cam_s, film.width, film.height,
-                 nx * ny, spectral > 0 ? (std::to_string(spectral) + " spectral bands").c_str() : "rgb bands");
+                 nx * ny, 100.0 * double(camera_stats.refined_pixels) / (double(film.width) * film.height), ex * ey, spectral > 0 ? (std::to_string(spectral) + " spectral bands").c_str() : "rgb bands");
     std::fprintf(stderr,
                  "predicates (%s kernel): %llu calls, %llu past the float filter to exact "
                  "arithmetic, %llu exactly zero; largest partition correction %.1e\n",

@@ -65,6 +65,7 @@ bad_input(rgb_and_spectral "excludes" ${PROJECT_SOURCE_DIR}/data/refs/s1_plane_p
 bad_input(unwritable_output "cannot write" ${PROJECT_SOURCE_DIR}/data/refs/s1_plane_point.gltf -o /nonexistent/dir/x.exr)
 bad_input(shard_out_of_range "--shard: expected K/N with 0 <= K < N" ${PROJECT_SOURCE_DIR}/data/refs/s1_plane_point.gltf -o ${OUT} --shard 4/4)
 bad_input(shard_not_a_fraction "--shard: expected K/N" ${PROJECT_SOURCE_DIR}/data/refs/s1_plane_point.gltf -o ${OUT} --shard two)
+bad_input(shard_with_edge_spp "--edge-spp cannot be used with --shard" ${PROJECT_SOURCE_DIR}/data/refs/s1_plane_point.gltf -o ${OUT} --shard 1/4 --edge-spp 64)
 bad_input(unknown_kernel "--kernel: .*not in" ${PROJECT_SOURCE_DIR}/data/refs/s1_plane_point.gltf -o ${OUT} --kernel float)
 
 # frustra-fuzzgen on bad options.

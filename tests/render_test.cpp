@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -100,6 +101,55 @@ TEST(Render, DeterministicAcrossThreadCounts) {
   ro.threads = 2;
   const Film fb = render_camera(s, ib, ro);
   EXPECT_EQ(fa.pixels, fb.pixels);
+}
+
+// Edge sampling: sunlight straight down past a straight edge (an occluder
+// above and behind a camera that looks straight down) casts a shadow whose edge
+// crosses one column of pixels, each covering a 1/16 m square of floor. Only
+// that column is sampled again, to within a 16x16 grid's resolution of its
+// exact lit fraction; every other pixel is exact, lit or not.
+TEST(Render, EdgeSamplingRefinesOnlyTheShadowEdge) {
+  Scene s;
+  const int white = add_material(s, Spectrum(0.5));
+  s.triangles.push_back({{{-10, 0, -10}, {-10, 0, 20}, {20, 0, -10}}, white});  // one triangle in view
+  const double edge = 0.3 + 0.01 * kPi;
+  add_quad(s, {-10, 2, -10}, {-10, 2, 10}, {edge, 2, 10}, {edge, 2, -10}, white);
+  testing::add_directional_light(s, {0, -1, 0}, Spectrum(2.0));
+  Camera c;
+  c.name = "down";
+  c.position = {0, 1, 0};
+  c.forward = {0, -1, 0};
+  c.right = {1, 0, 0};
+  c.up = {0, 0, -1};
+  c.yfov = kPi / 2;  // the view spans x and z in [-1, 1] on the floor
+  c.aspect = 1.0;
+  s.cameras.push_back(c);
+  s.finalise();
+  const LightTransport t = trace_lights(s);
+  const FootprintIndex index(t.footprints, s.triangles);
+  const double lit = 0.5 / kPi * 2.0;
+  for (const int edge_spp : {1, 256}) {
+    RenderOptions ro;
+    ro.width = 32;
+    ro.spp = 4;
+    ro.edge_spp = edge_spp;
+    CameraStats stats;
+    const Film film = render_camera(s, index, ro, &stats);
+    EXPECT_EQ(stats.refined_pixels, edge_spp > 1 ? 32u : 0u);
+    EXPECT_EQ(stats.samples, 32u * 32 * 4 + stats.refined_pixels * 256);
+    for (int j = 0; j < 32; ++j)
+      for (int i = 0; i < 32; ++i) {
+        const double x0 = -1.0 + i / 16.0;
+        const double fraction = std::clamp((x0 + 1.0 / 16.0 - edge) * 16.0, 0.0, 1.0);
+        const double got = film.at(i, j).x;
+        if (fraction == 0.0 || fraction == 1.0)
+          ASSERT_NEAR(got, lit * fraction, 1e-12 * lit) << i << "," << j;
+        else if (edge_spp > 1)
+          ASSERT_NEAR(got, lit * fraction, lit / 32.0) << i << "," << j;
+        else
+          ASSERT_GT(std::abs(got - lit * fraction), lit / 32.0) << i << "," << j;  // 2x2 is too coarse here
+      }
+  }
 }
 
 // Outputs are written whole or not at all: a failed write leaves the old file.

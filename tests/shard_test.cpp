@@ -22,6 +22,7 @@ Film render(const Scene& scene, const LightTransport& t) {
   RenderOptions options;
   options.width = 160;
   options.spp = 4;
+  options.edge_spp = 1;  // which pixels are edges depends on all the light
   return render_camera(scene, index, options);
 }
 
@@ -75,7 +76,7 @@ TEST(Shards, GnuParallelShardsMergeToTheWhole) {
                          "3.json --ledger-json " + dir + "merged.json")
                             .c_str()),
             0);
-  ASSERT_EQ(std::system((render + " " + kScene + " -o " + dir + "whole.exr" + common).c_str()), 0);
+  ASSERT_EQ(std::system((render + " " + kScene + " -o " + dir + "whole.exr --edge-spp 1" + common).c_str()), 0);
   const Film merged = read_exr(dir + "merged.exr"), whole = read_exr(dir + "whole.exr");
   ASSERT_EQ(merged.pixels.size(), whole.pixels.size());
   for (std::size_t i = 0; i < whole.pixels.size(); ++i)

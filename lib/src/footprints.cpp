@@ -5,6 +5,7 @@
 #include "frustra/scene.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 
 namespace frustra {
@@ -28,6 +29,24 @@ Bounds3 padded(const Bounds3& b) {
 bool inside(const Bounds3& b, const Vec3& x) {
   return x.x >= b.lo.x && x.x <= b.hi.x && x.y >= b.lo.y && x.y <= b.hi.y && x.z >= b.lo.z &&
          x.z <= b.hi.z;
+}
+
+// A hash of what makes a footprint's irradiance the function it is; a sum of
+// them does not depend on the order footprints are visited in.
+std::uint64_t light_signature(const Footprint& f) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  auto mix = [&](double v) {
+    h ^= std::bit_cast<std::uint64_t>(v);
+    h *= 0x100000001b3ull;
+    h ^= h >> 29;
+  };
+  for (int k = 0; k < 3; ++k) {
+    mix(f.apex.p[k]);
+    mix(f.intensity[k]);
+    mix(f.extinction[k]);
+  }
+  mix(double(f.light) + (f.apex.at_infinity ? 0.5 : 0.0));
+  return h;
 }
 
 }  // namespace
@@ -118,12 +137,14 @@ std::vector<std::uint32_t> FootprintIndex::lighting(int tri, const Vec3& x, bool
   return out;
 }
 
-Spectrum FootprintIndex::irradiance(const Scene& scene, int tri, const Vec3& x, bool front) const {
+Spectrum FootprintIndex::irradiance(const Scene& scene, int tri, const Vec3& x, bool front,
+                                    std::uint64_t* signature) const {
   Spectrum e(0.0);
   if (tri < 0 || std::size_t(tri) >= scene.triangles.size()) return e;
   const Vec3 n = scene.triangles[tri].normal();
   const double n_len = glm::length(n);
   for_each_lighting(tri, x, front, [&](std::uint32_t, const Footprint& f) {
+    if (signature) *signature += light_signature(f);
     const Spectrum medium =
         f.medium_entry ? transmittance(f.extinction, path_in_medium(f.apex, *f.medium_entry, x)) : Spectrum(1.0);
     if (f.apex.at_infinity) {

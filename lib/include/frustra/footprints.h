@@ -51,7 +51,11 @@ class FootprintIndex {
   // back side. A point on the common side of two beams counts in exactly one
   // (the beam that owns that side, decided by an exact predicate); within one
   // beam, the pieces on a triangle are tested as closed sets and counted once.
-  Spectrum irradiance(const Scene& scene, int tri, const Vec3& x, bool front) const;
+  // `signature`, if given, gathers which light that is (apex, intensity and
+  // medium, so that the quarters of one beam are one light): points with equal
+  // signatures lie in one smooth piece of the irradiance.
+  Spectrum irradiance(const Scene& scene, int tri, const Vec3& x, bool front,
+                      std::uint64_t* signature = nullptr) const;
 
   // The footprints (indices into the vector given) whose light reaches x on
   // that side of `tri`: the ones irradiance() sums.

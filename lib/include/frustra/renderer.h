@@ -6,6 +6,7 @@
 #include "frustra/kernel.h"
 #include "frustra/scene.h"
 
+#include <cstdint>
 #include <functional>
 #include <string>
 
@@ -16,16 +17,26 @@ struct RenderOptions {
   // Samples per pixel, on a regular grid of strata (deterministic: the same
   // input gives the same image). Rounded to nx * ny with nx = round(sqrt(spp)).
   int spp = 16;
+  // A pixel whose samples did not all meet the same surfaces and the same
+  // light (an edge of a shadow, a caustic, an object) is sampled again on a
+  // grid of this many; smooth pixels keep `spp`. Not above spp: off.
+  int edge_spp = 64;
   std::string camera;  // empty: the first camera
   int threads = 0;     // 0: all cores
   Kernel kernel = Kernel::Filtered;  // for the footprint lookups (see kernel.h)
   std::function<void(double)> progress;  // fraction of rows done, from any thread
 };
 
+// What a camera pass did: samples taken, and pixels sampled again at edge_spp.
+struct CameraStats {
+  std::uint64_t samples = 0;
+  std::uint64_t refined_pixels = 0;
+};
+
 // The strata actually used for `spp`.
 void sample_grid(int spp, int& nx, int& ny);
 
 Film render_camera(const Scene& scene, const FootprintIndex& footprints,
-                   const RenderOptions& options);
+                   const RenderOptions& options, CameraStats* stats = nullptr);
 
 }  // namespace frustra
