@@ -1,5 +1,5 @@
 find_package(benchmark CONFIG REQUIRED)
-add_executable(frustra_bench bench_light_pass.cpp)
+add_executable(frustra_bench frustra_bench.cpp)
 target_link_libraries(frustra_bench PRIVATE frustra::frustra benchmark::benchmark)
 target_include_directories(frustra_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_options(frustra_bench PRIVATE -Wall -Wextra)
@@ -22,3 +22,10 @@ target_compile_options(frustra-robustness PRIVATE -Wall -Wextra)
 if(FRUSTRA_BUILD_TESTS)
   add_test(NAME robustness.generated_scenes COMMAND frustra-robustness -k 40 --timeout 300)
 endif()
+
+# Not a Google Benchmark: time and memory against scene size (see its header).
+add_executable(frustra-scale scale.cpp)
+target_link_libraries(frustra-scale PRIVATE frustra::frustra CLI11::CLI11)
+target_include_directories(frustra-scale PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_compile_options(frustra-scale PRIVATE -Wall -Wextra)
+target_compile_definitions(frustra-scale PRIVATE FRUSTRA_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

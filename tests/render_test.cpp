@@ -103,6 +103,37 @@ TEST(Render, DeterministicAcrossThreadCounts) {
   EXPECT_EQ(fa.pixels, fb.pixels);
 }
 
+// The same bits through glass (a deep tree, quartered and refracted beams
+// processed in whatever order TBB steals them) on 1, 2 and 3 threads: the
+// ledger, the footprints in order, and the image.
+TEST(Render, SameBitsOnAnyThreadCountThroughGlass) {
+  const Scene s = load_gltf(data_dir() + "/refs/s2_glass_sphere.gltf");
+  std::vector<LightTransport> runs;
+  std::vector<Film> films;
+  for (const int threads : {1, 2, 3}) {
+    TraceOptions trace;
+    trace.threads = threads;
+    runs.push_back(trace_lights(s, trace));
+    const FootprintIndex index(runs.back().footprints, s.triangles);
+    RenderOptions ro;
+    ro.width = 64;
+    ro.threads = threads;
+    films.push_back(render_camera(s, index, ro));
+  }
+  for (std::size_t k = 1; k < runs.size(); ++k) {
+    EXPECT_EQ(runs[k].ledger.total().deposited, runs[0].ledger.total().deposited);
+    EXPECT_EQ(runs[k].ledger.total().escaped, runs[0].ledger.total().escaped);
+    EXPECT_EQ(runs[k].ledger.total().culled, runs[0].ledger.total().culled);
+    ASSERT_EQ(runs[k].footprints.size(), runs[0].footprints.size());
+    for (std::size_t i = 0; i < runs[0].footprints.size(); ++i) {
+      ASSERT_EQ(runs[k].footprints[i].beam, runs[0].footprints[i].beam);
+      ASSERT_EQ(runs[k].footprints[i].intensity, runs[0].footprints[i].intensity);
+    }
+    EXPECT_EQ(films[k].pixels, films[0].pixels);
+  }
+  EXPECT_GT(runs[0].stats.refracted, 10000u);
+}
+
 // Edge sampling: sunlight straight down past a straight edge (an occluder
 // above and behind a camera that looks straight down) casts a shadow whose edge
 // crosses one column of pixels, each covering a 1/16 m square of floor. Only

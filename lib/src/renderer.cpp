@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <cstdint>
 #include <cmath>
 #include <optional>
@@ -19,6 +20,17 @@ namespace {
 // branches whose weight falls below kMinCameraWeight; what lies beyond is black.
 constexpr int kMaxCameraBounces = 16;
 constexpr double kMinCameraWeight = 1e-4;
+
+// Which surface a triangle is part of, for edge sampling: its material and its
+// plane to float precision, so that a flat floor of many triangles is one
+// surface and the facets of a curved mesh (flat-shaded) are not.
+std::uint64_t surface_key(const Triangle& tri) {
+  const Vec3 n = glm::normalize(tri.normal());
+  const float plane[4] = {float(n.x), float(n.y), float(n.z), float(glm::dot(n, tri.v[0]))};
+  std::uint64_t h = std::uint64_t(tri.material) * 0x9e3779b97f4a7c15ull + 1;
+  for (float f : plane) h = (h ^ std::bit_cast<std::uint32_t>(f)) * 0x100000001b3ull;
+  return h;
+}
 
 // Radiance reaching the camera along `ray`: light -> (mirror | glass)* ->
 // diffuse surface -> (mirror | glass)* -> camera. Glass splits the ray into
@@ -32,7 +44,7 @@ Spectrum radiance(const Scene& scene, const FootprintIndex& footprints, Ray ray,
        ++bounces) {
     const RayHit hit = scene.bvh.intersect(scene.triangles, ray, 0.0, 1e300, from);
     if (!hit) return Spectrum(0.0);
-    signature = signature * 0x100000001b3ull + std::uint64_t(hit.triangle) + 1;
+    signature = signature * 0x100000001b3ull + surface_key(scene.triangles[hit.triangle]);
     if (medium) weight *= transmittance(medium->extinction(), hit.t * glm::length(ray.dir));
     const Triangle& tri = scene.triangles[hit.triangle];
     const Material& mat = scene.materials[tri.material];

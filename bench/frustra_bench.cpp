@@ -1,4 +1,6 @@
-// Light-pass throughput against scene size, and the default scene's render.
+// frustra's Google Benchmarks: light-pass throughput against scene size, the
+// default scene's render, and the showcase scenes under each kernel on 1 and 2
+// threads (bench/showcase.sh turns those into speed-ups and kernel ratios).
 //
 //   sphere/N: a faceted sphere of N triangles over a floor under a point light:
 //             about half the sphere is lit, so the visible fragments grow with N.
@@ -12,6 +14,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <cmath>
 #include <random>
 
@@ -115,6 +118,52 @@ void BM_RenderDefaultScene(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_RenderDefaultScene)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// The showcase scenes rendered as frustra-render renders them (320 wide, 16
+// spp, edge sampling at 64), under a kernel (0 double, 1 filtered, 2 exact)
+// on some threads: wall time, with the light and camera passes as counters.
+// bench/showcase.sh runs these and prints the speed-ups and kernel ratios.
+void showcase(benchmark::State& state, const std::string& path) {
+  const Scene scene = load_gltf(std::string(FRUSTRA_DATA_DIR) + "/" + path);
+  TraceOptions trace;
+  trace.kernel = Kernel(state.range(0));
+  trace.threads = int(state.range(1));
+  trace.bands = default_bands(scene);
+  RenderOptions ro;
+  ro.width = 320;
+  ro.kernel = trace.kernel;
+  ro.threads = trace.threads;
+  double light = 0.0, camera = 0.0;
+  LightTransport t;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    t = trace_lights(scene, trace);
+    const auto t1 = std::chrono::steady_clock::now();
+    const FootprintIndex index(t.footprints, scene.triangles);
+    benchmark::DoNotOptimize(render_camera(scene, index, ro));
+    light += std::chrono::duration<double>(t1 - t0).count();
+    camera += std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+  }
+  report(state, scene, t);
+  state.counters["light_s"] = light / double(state.iterations());
+  state.counters["camera_s"] = camera / double(state.iterations());
+}
+
+const int kShowcaseRegistered = [] {
+  const std::pair<const char*, const char*> scenes[] = {
+      {"default", "scenes/default.gltf"},           {"pool_caustics", "scenes/pool_caustics.gltf"},
+      {"prism_spectrum", "scenes/prism_spectrum.gltf"}, {"mirror_corridor", "scenes/mirror_corridor.gltf"},
+      {"shadows_room", "scenes/shadows_room.gltf"}, {"glass_sphere", "refs/s2_glass_sphere.gltf"},
+      {"mirror_shadow", "refs/s3_mirror_shadow.gltf"}};
+  for (const auto& [name, path] : scenes)
+    benchmark::RegisterBenchmark((std::string("Showcase/") + name).c_str(), showcase, std::string(path))
+        ->ArgsProduct({{int(Kernel::Double), int(Kernel::Filtered)}, {1, 2}})
+        ->ArgNames({"kernel", "threads"})
+        ->UseRealTime()
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(1);
+  return 0;
+}();
 
 }  // namespace
 }  // namespace frustra
