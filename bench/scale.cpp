@@ -36,8 +36,8 @@ using namespace frustra;
 using testing::add_material;
 using testing::add_quad;
 
-// The pool of data/scenes/pool_caustics.gltf (make_scenes.py), untextured,
-// with an n x n height field for its water.
+// The pool of data/scenes/pool_caustics.gltf (make_scenes.py), untextured and
+// with clear water, whose surface is an n x n height field.
 Scene pool(int n) {
   Scene s;
   const double half = 1.5, depth = 0.6, rim = 0.85, big = 4.0;
@@ -46,9 +46,7 @@ Scene pool(int n) {
   const int stone = add_material(s, Spectrum(0.7, 0.66, 0.6));
   const int water = add_material(s, Spectrum(1.0), MaterialKind::Glass);
   s.materials[water].ior = 1.33;
-  s.materials[water].thin_walled = false;
-  s.materials[water].attenuation_color = Spectrum(0.7, 0.9, 0.93);
-  s.materials[water].attenuation_distance = 1.5;
+  s.materials[water].thin_walled = false;  // clear: no transmittance to subdivide for
   auto height = [&](double x, double z) {
     return depth + 0.008 * std::sin(9.1 * x + 3.3 * z) + 0.006 * std::sin(-5.2 * x + 11.7 * z + 0.5) +
            0.005 * std::sin(13.9 * x - 6.1 * z + 2.0) + 0.004 * std::sin(4.0 * x + 15.0 * z + 1.0);
@@ -110,7 +108,7 @@ struct Row {
 };
 
 // In the child: one size, one line of numbers on `fd`.
-void run(int n, int width, int spp, int threads, int fd) {
+void run(int n, int width, int spp, int edge_spp, int threads, int fd) {
   using clock = std::chrono::steady_clock;
   const long before = peak_rss_kib();
   const Scene scene = pool(n);
@@ -125,6 +123,7 @@ void run(int n, int width, int spp, int threads, int fd) {
   RenderOptions render;
   render.width = width;
   render.spp = spp;
+  render.edge_spp = edge_spp;
   render.threads = threads;
   const Film film = render_camera(scene, index, render);
   const double camera_s = std::chrono::duration<double>(clock::now() - t0).count();
@@ -144,10 +143,13 @@ int main(int argc, char** argv) {
   CLI::App cli{"frustra-scale: a pool whose water has the given numbers of triangles, traced and rendered;\n"
                "time, fragments and peak memory per size, each in a process of its own."};
   std::vector<int> sizes{10000, 100000, 1000000};
-  int width = 320, spp = 16, threads = 0;
+  int width = 320, spp = 16, edge_spp = 16, threads = 0;
   cli.add_option("--triangles", sizes, "scene sizes (water triangles, about)")->capture_default_str();
   cli.add_option("-w,--width", width, "image width")->check(CLI::Range(1, 65536))->capture_default_str();
   cli.add_option("-s,--spp", spp, "camera samples per pixel")->check(CLI::Range(1, 1 << 20))->capture_default_str();
+  cli.add_option("--edge-spp", edge_spp, "samples per edge pixel (as frustra-render's; default: off, so that "
+                                         "every size samples alike)")
+      ->check(CLI::Range(1, 1 << 20))->capture_default_str();
   cli.add_option("-t,--threads", threads, "threads (0: all cores)")->check(CLI::Range(0, 4096))->capture_default_str();
   CLI11_PARSE(cli, argc, argv);
 
@@ -162,7 +164,7 @@ int main(int argc, char** argv) {
     const pid_t pid = fork();
     if (pid == 0) {
       close(fds[0]);
-      run(n, width, spp, threads, fds[1]);
+      run(n, width, spp, edge_spp, threads, fds[1]);
       _exit(0);
     }
     close(fds[1]);

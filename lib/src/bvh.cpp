@@ -178,6 +178,18 @@ void Bvh::query_cone(std::span<const Triangle> triangles, const Apex& apex, cons
           orient3d(apex, a, b, t.v[2]) == Sign::Negative)
         return true;
     }
+    // And the triangle's own side planes through the apex, the other half of a
+    // separating-axis test: a sliver of a beam lies wholly beside triangles
+    // that straddle the lines of its long sides, which the test above keeps.
+    // The section's cone is in the open half-space away from the third vertex.
+    for (int e = 0; e < 3; ++e) {
+      const Vec3 &p = t.v[e], &q = t.v[(e + 1) % 3], &r = t.v[(e + 2) % 3];
+      const Sign inside = orient3d(apex, p, q, r);
+      if (inside == Sign::Zero) continue;  // the triangle is edge-on from the apex
+      bool beside = true;
+      for (std::size_t i = 0; i < n && beside; ++i) beside = orient3d(apex, p, q, section.v[i]) == -inside;
+      if (beside) return true;
+    }
     return false;
   };
   std::vector<std::uint32_t> stack{0};
