@@ -10,8 +10,7 @@
 #include "frustra/kernel.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Exact_rational.h>
-#include <CGAL/Interval_nt.h>
+#include <CGAL/Mpzf.h>
 
 #include <algorithm>
 #include <bit>
@@ -150,13 +149,22 @@ Sign orient3d(const Apex& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   if (!a.at_infinity) return orient3d(a.p, b, c, d);
   ThreadState& st = state;
   ++st.stats.calls;
-  if (st.kernel == Kernel::Double) return naive_sign(st, det_at_infinity<double>(a.p, b, c, d));
-  {
-    // Interval arithmetic certifies the sign in all but near-degenerate cases.
-    CGAL::Protect_FPU_rounding<true> rounding;
-    const CGAL::Interval_nt<false> det = det_at_infinity<CGAL::Interval_nt<false>>(a.p, b, c, d);
-    if (det.inf() > 0.0) return Sign::Positive;
-    if (det.sup() < 0.0) return Sign::Negative;
+  // det(t, c - b, d - b) expanded along t: the operations of orient3d's
+  // expansion on rows that are rounded differences or exact (t), so the same
+  // static bound certifies it.
+  const Vec3& t = a.p;
+  const double ux = c.x - b.x, uy = c.y - b.y, uz = c.z - b.z;
+  const double vx = d.x - b.x, vy = d.y - b.y, vz = d.z - b.z;
+  const double yz = uy * vz, zy = uz * vy, zx = uz * vx, xz = ux * vz, xy = ux * vy, yx = uy * vx;
+  const double det = (t.x * (yz - zy) + t.y * (zx - xz)) + t.z * (xy - yx);
+  if (st.kernel == Kernel::Double) return naive_sign(st, det);
+  const double permanent = (std::abs(t.x) * (std::abs(yz) + std::abs(zy)) +
+                            std::abs(t.y) * (std::abs(zx) + std::abs(xz))) +
+                           std::abs(t.z) * (std::abs(xy) + std::abs(yx));
+  if (permanent > kUnderflowGuard) {  // NaN and infinities fail the comparisons
+    const double bound = kO3dBound * permanent;
+    if (det > bound) return Sign::Positive;
+    if (-det > bound) return Sign::Negative;
   }
   ++st.stats.filter_failures;
   if (b == c || b == d || c == d) return counted(st, Sign::Zero);
@@ -170,8 +178,7 @@ Sign orient3d(const Apex& a, const Vec3& b, const Vec3& c, const Vec3& d) {
     if (exact)
       if (const auto s = grid_det3_sign(m)) return counted(st, *s);
   }
-  const CGAL::Exact_rational det = det_at_infinity<CGAL::Exact_rational>(a.p, b, c, d);
-  return counted(st, from_cgal(CGAL::sign(det)));
+  return counted(st, from_cgal(CGAL::sign(det_at_infinity<CGAL::Mpzf>(a.p, b, c, d))));
 }
 
 PreparedOrientation prepare_orientation(const Apex& a, const Vec3& b, const Vec3& c) {
@@ -186,17 +193,16 @@ PreparedOrientation prepare_orientation(const Apex& a, const Vec3& b, const Vec3
 
 Sign orient3d(const PreparedOrientation& p, const Apex& a, const Vec3& b, const Vec3& c, const Vec3& x) {
   ThreadState& st = state;
-  if (st.kernel != Kernel::Double) {
-    // det(u, v, x - o): o is a, or b for an apex at infinity.
-    const Vec3 w = x - (a.at_infinity ? b : a.p);
-    const double det = (w.x * p.minors.x + w.y * p.minors.y) + w.z * p.minors.z;
-    const double permanent =
-        (std::abs(w.x) * p.magnitudes.x + std::abs(w.y) * p.magnitudes.y) + std::abs(w.z) * p.magnitudes.z;
-    if (permanent > kUnderflowGuard) {  // NaN and infinities fail the comparisons
-      const double bound = kO3dBound * permanent;
-      if (det > bound) return ++st.stats.calls, Sign::Positive;
-      if (-det > bound) return ++st.stats.calls, Sign::Negative;
-    }
+  // det(u, v, x - o): o is a, or b for an apex at infinity.
+  const Vec3 w = x - (a.at_infinity ? b : a.p);
+  const double det = (w.x * p.minors.x + w.y * p.minors.y) + w.z * p.minors.z;
+  if (st.kernel == Kernel::Double) return ++st.stats.calls, naive_sign(st, det);
+  const double permanent =
+      (std::abs(w.x) * p.magnitudes.x + std::abs(w.y) * p.magnitudes.y) + std::abs(w.z) * p.magnitudes.z;
+  if (permanent > kUnderflowGuard) {  // NaN and infinities fail the comparisons
+    const double bound = kO3dBound * permanent;
+    if (det > bound) return ++st.stats.calls, Sign::Positive;
+    if (-det > bound) return ++st.stats.calls, Sign::Negative;
   }
   return orient3d(a, b, c, x);  // counts the call, and decides
 }
