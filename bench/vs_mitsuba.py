@@ -14,12 +14,15 @@ Run by bench/vs_mitsuba.sh, which sets up the venv. For each scene of
 2. Mitsuba's ptracer (the reference's own integrator and set-up, from
    ../shared/tools/mitsuba_ref.py) renders the same scene in passes of
    --pass-spp samples per pixel; at every doubling of the total its RMSE against
-   the same reference is measured, until it is no larger than frustra's: then
-   both are equally far from the exact image. Its time is the render time summed
-   over the passes (JIT compilation and warm-up excluded, which favours Mitsuba).
-   If --max-seconds runs out first, the time is extrapolated from the last
-   checkpoint by Monte Carlo's law (variance falls as 1 / samples), and the table
-   says so.
+   the same reference is measured, until it is no larger than frustra's (then
+   both are equally far from the exact image), and until it is at the
+   reference's own noise level (own error sigma_ref, ie sqrt(2) sigma_ref from
+   the reference). Its time is the render time summed over the passes (JIT
+   compilation and warm-up excluded, which favours Mitsuba). If --max-seconds
+   runs out first, the times are extrapolated from the last checkpoint by Monte
+   Carlo's law (variance falls as 1 / samples), and the table says so; a target
+   passed between two checkpoints is interpolated by the same law (doubling
+   would overshoot it, in frustra's favour).
 
 Prints a Markdown table and writes OUT/vs_mitsuba.json.
 """
@@ -37,9 +40,14 @@ import numpy as np
 # frustra's settings per scene: the ones that reach the lowest error soonest
 # (see the README's performance section).
 FRUSTRA_ARGS = {
-    "s2_glass_sphere": ["--spp", "16"],
-    "s3_mirror_shadow": ["--spp", "16"],
+    "s2_glass_sphere": ["--spp", "16", "--edge-spp", "1"],
+    "s3_mirror_shadow": [],
 }
+
+
+# Passes use seeds from here: far from the ones the references were made with
+# (mitsuba_ref.py counts from 1000), whose samples would correlate with them.
+SEED_BASE = 1 << 24
 
 
 def rel_rmse(img, ref, mask):
@@ -56,12 +64,16 @@ def run_frustra(binary, gltf, out, threads, extra, runs=3):
     times = []
     for _ in range(runs):
         t = time.perf_counter()
-        subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+        run = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        if run.returncode != 0:
+            sys.exit("vs_mitsuba.py: error: %s failed:\n%s" % (" ".join(cmd), run.stderr))
         times.append(time.perf_counter() - t)
     return statistics.median(times), cmd
 
 
-def run_mitsuba(mitsuba_ref, gltf, ref, mask, sigma_ref, target_rmse, threads, pass_spp, max_seconds, log):
+def run_mitsuba(mitsuba_ref, gltf, ref, mask, sigma_ref, targets, threads, pass_spp, max_seconds, log):
+    """Renders until its rmse against the reference is at most each of `targets`;
+    returns, per target, the samples and seconds it took (or their extrapolation)."""
     mi, dr, variant = mitsuba_ref.init_mitsuba()
     dr.set_thread_count(threads)
     desc = mitsuba_ref.lsde_io.load_gltf(gltf)
@@ -70,10 +82,10 @@ def run_mitsuba(mitsuba_ref, gltf, ref, mask, sigma_ref, target_rmse, threads, p
     np.array(mi.render(scene, spp=pass_spp, seed=1))  # JIT compilation and warm-up
     total, spp, seconds, k = None, 0, 0.0, 0
     checkpoint = pass_spp
-    rows = []
+    rows, reached = [], [None] * len(targets)
     while True:
         t = time.perf_counter()
-        img = np.array(mi.render(scene, spp=pass_spp, seed=100 + k), np.float64)
+        img = np.array(mi.render(scene, spp=pass_spp, seed=SEED_BASE + k), np.float64)
         seconds += time.perf_counter() - t
         img[~np.isfinite(img)] = 0.0
         total = img * pass_spp if total is None else total + img * pass_spp
@@ -84,19 +96,29 @@ def run_mitsuba(mitsuba_ref, gltf, ref, mask, sigma_ref, target_rmse, threads, p
         checkpoint *= 2
         e = rel_rmse(total / spp, ref, mask)
         rows.append({"spp": spp, "seconds": seconds, "rel_rmse": e})
-        log("  mitsuba %7d spp %8.1f s  rel_rmse %.5f (target %.5f)" % (spp, seconds, e, target_rmse))
-        if e <= target_rmse:
-            return {"variant": variant, "spp": spp, "seconds": seconds, "extrapolated": False,
-                    "rel_rmse": e, "checkpoints": rows}
-        if seconds >= max_seconds:
-            # Its own variance falls as 1/spp: find where its rmse meets the target.
-            own2, target_own2 = e * e - sigma_ref ** 2, target_rmse ** 2 - sigma_ref ** 2
-            if own2 <= 0 or target_own2 <= 0:
-                return {"variant": variant, "spp": None, "seconds": None, "extrapolated": True,
-                        "rel_rmse": e, "checkpoints": rows}
-            factor = own2 / target_own2
-            return {"variant": variant, "spp": round(spp * factor), "seconds": seconds * factor,
-                    "extrapolated": True, "rel_rmse": e, "checkpoints": rows}
+        log("  mitsuba %7d spp %8.1f s  rel_rmse %.5f (targets %s)" % (
+            spp, seconds, e, ", ".join("%.5f" % x for x in targets)))
+        for i, target in enumerate(targets):
+            if reached[i] is None and e <= target:
+                reached[i] = at_target(e, target, sigma_ref, spp, seconds, False)
+        if all(reached) or seconds >= max_seconds:
+            break
+    for i, target in enumerate(targets):
+        if reached[i] is None:
+            reached[i] = at_target(e, target, sigma_ref, spp, seconds, True)
+    return {"variant": variant, "checkpoints": rows, "reached": reached}
+
+
+def at_target(e, target, sigma_ref, spp, seconds, beyond):
+    """Where Mitsuba's rmse meets `target`, from a checkpoint (spp, seconds, rmse e):
+    its own variance falls as 1/spp, so the crossing is interpolated between
+    checkpoints (the doubling overshoots it) or, beyond the budget, extrapolated."""
+    own2, target_own2 = e * e - sigma_ref ** 2, target * target - sigma_ref ** 2
+    if own2 <= 0 or target_own2 <= 0:
+        return {"spp": spp, "seconds": seconds, "extrapolated": beyond} if not beyond else None
+    factor = own2 / target_own2
+    return {"spp": round(spp * factor), "seconds": seconds * factor, "extrapolated": beyond,
+            "checkpoint_spp": spp, "checkpoint_seconds": seconds}
 
 
 def main():
@@ -136,28 +158,43 @@ def main():
         t_f, cmd = run_frustra(args.frustra, gltf, out, args.threads, extra)
         e_f = rel_rmse(compare.read_exr(out), ref, mask)
         log("  frustra %.2f s  rel_rmse %.5f (reference noise %.5f)" % (t_f, e_f, sigma_ref))
-        m = run_mitsuba(mitsuba_ref, gltf, ref, mask, sigma_ref, e_f, args.threads, args.pass_spp,
-                        args.max_seconds, log)
+        # Mitsuba's targets: frustra's error, and the reference's own noise level
+        # (an image whose own error is sigma_ref is sqrt(2) sigma_ref from the reference).
+        at_noise = math.sqrt(2.0) * sigma_ref
+        # (Only asked of Mitsuba when frustra is there itself.)
+        targets = [e_f] + ([at_noise] if e_f <= at_noise else [])
+        m = run_mitsuba(mitsuba_ref, gltf, ref, mask, sigma_ref, targets, args.threads,
+                        args.pass_spp, args.max_seconds, log)
+        m["reached"] += [None] * (2 - len(targets))
+        same, noise = m["reached"]
         results.append({"scene": name, "threads": args.threads, "reference_noise": sigma_ref,
-                         "frustra": {"command": cmd, "seconds": t_f, "rel_rmse": e_f,
-                                     "own_error": own_error(e_f, sigma_ref)},
-                         "mitsuba": m,
-                         "ratio": m["seconds"] / t_f if m["seconds"] else None})
+                        "frustra": {"command": cmd, "seconds": t_f, "rel_rmse": e_f,
+                                    "own_error": own_error(e_f, sigma_ref),
+                                    "at_reference_noise": e_f <= at_noise},
+                        "mitsuba": m,
+                        "ratio_same_error": same["seconds"] / t_f if same else None,
+                        "ratio_at_reference_noise": noise["seconds"] / t_f if noise and e_f <= at_noise else None})
     with open(os.path.join(args.out, "vs_mitsuba.json"), "w") as f:
         json.dump(results, f, indent=1)
 
-    print("| scene | reference noise | frustra rel_rmse (own error) | frustra time | Mitsuba spp to match | Mitsuba time | ratio |")
-    print("|---|---|---|---|---|---|---|")
-    for r in results:
-        f, m = r["frustra"], r["mitsuba"]
-        mark = " (extrapolated)" if m["extrapolated"] else ""
-        spp = "%d%s" % (m["spp"], mark) if m["spp"] else "not reached"
-        secs = "%.1f s%s" % (m["seconds"], mark) if m["seconds"] else "-"
-        ratio = "%.0fx" % r["ratio"] if r["ratio"] else "-"
-        print("| %s | %.2f%% | %.2f%% (%.2f%%) | %.2f s | %s | %s | %s |" % (
-            r["scene"], 100 * r["reference_noise"], 100 * f["rel_rmse"], 100 * f["own_error"],
-            f["seconds"], spp, secs, ratio))
+    def when(r):
+        if not r:
+            return "not reached", "-"
+        mark = " (extrapolated)" if r["extrapolated"] else ""
+        return "%d%s" % (r["spp"], mark), "%.1f s%s" % (r["seconds"], mark)
 
+    print("| scene | reference noise | frustra: rel_rmse (own error) | frustra time | Mitsuba to the same error: "
+          "spp, time | ratio | frustra at the reference's noise level? | Mitsuba to that level | ratio there |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for r in results:
+        f, (same, noise) = r["frustra"], r["mitsuba"]["reached"]
+        spp, secs = when(same)
+        _, noise_secs = when(noise)
+        print("| %s | %.2f%% | %.2f%% (%.2f%%) | %.2f s | %s, %s | %s | %s | %s | %s |" % (
+            r["scene"], 100 * r["reference_noise"], 100 * f["rel_rmse"], 100 * f["own_error"], f["seconds"],
+            spp, secs, "%.0fx" % r["ratio_same_error"] if r["ratio_same_error"] else "-",
+            "yes" if f["at_reference_noise"] else "no", noise_secs,
+            "%.0fx" % r["ratio_at_reference_noise"] if r["ratio_at_reference_noise"] else "-"))
 
 if __name__ == "__main__":
     main()

@@ -39,6 +39,10 @@ target_include_directories(frustra PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(frustra PUBLIC cxx_std_20)
 target_compile_options(frustra PRIVATE -Wall -Wextra)
+# Calls inside the library (the predicates, billions of them) go direct rather
+# than through the PLT: nothing interposes frustra's own symbols.
+target_compile_options(frustra PRIVATE -fno-semantic-interposition)
+target_link_options(frustra PRIVATE -Wl,-Bsymbolic-functions)
 # Public headers use GLM's vector types; everything else is private.
 target_link_libraries(frustra
   PUBLIC glm::glm

@@ -84,6 +84,7 @@ void Bvh::build(std::span<const Triangle> triangles) {
     nodes_[task.node].first = left;
     nodes_[task.node].right = right;
     nodes_[task.node].count = 0;
+    nodes_[task.node].axis = std::uint32_t(axis);
     stack.push_back({right, mid, task.end});
     stack.push_back({left, task.begin, mid});
   }
@@ -138,8 +139,10 @@ RayHit Bvh::intersect(std::span<const Triangle> triangles, const Ray& ray, doubl
         }
       }
     } else if (top + 2 <= 128) {
-      stack[top++] = node.right;
-      stack[top++] = node.first;
+      // Near child first (popped first), so that its hits prune the far one.
+      const bool left_first = ray.dir[node.axis] >= 0.0;
+      stack[top++] = left_first ? node.right : node.first;
+      stack[top++] = left_first ? node.first : node.right;
     }
   }
   return best;

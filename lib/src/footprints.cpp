@@ -45,7 +45,8 @@ std::uint64_t light_signature(const Footprint& f) {
     mix(f.intensity[k]);
     mix(f.extinction[k]);
   }
-  mix(double(f.light) + (f.apex.at_infinity ? 0.5 : 0.0));
+  mix(double(f.light));
+  mix(f.apex.at_infinity ? 1.0 : 0.0);
   return h;
 }
 
@@ -62,10 +63,12 @@ FootprintIndex::FootprintIndex(const std::vector<Footprint>& footprints,
     : footprints_(&footprints), by_triangle_(triangles.size()) {
   padded_.reserve(footprints.size());
   first_plane_.reserve(footprints.size());
+  signatures_.reserve(footprints.size());
   for (std::size_t i = 0; i < footprints.size(); ++i) {
     const Footprint& f = footprints[i];
     by_triangle_[f.triangle].all.push_back(std::uint32_t(i));
     padded_.push_back(padded(f.bounds));
+    signatures_.push_back(light_signature(f));
     first_plane_.push_back(planes_.size());
     auto prepare = [&](const ConvexPolygon& poly) {
       for (std::size_t k = 0; k < poly.v.size(); ++k)
@@ -143,8 +146,8 @@ Spectrum FootprintIndex::irradiance(const Scene& scene, int tri, const Vec3& x, 
   if (tri < 0 || std::size_t(tri) >= scene.triangles.size()) return e;
   const Vec3 n = scene.triangles[tri].normal();
   const double n_len = glm::length(n);
-  for_each_lighting(tri, x, front, [&](std::uint32_t, const Footprint& f) {
-    if (signature) *signature += light_signature(f);
+  for_each_lighting(tri, x, front, [&](std::uint32_t i, const Footprint& f) {
+    if (signature) *signature += signatures_[i];
     const Spectrum medium =
         f.medium_entry ? transmittance(f.extinction, path_in_medium(f.apex, *f.medium_entry, x)) : Spectrum(1.0);
     if (f.apex.at_infinity) {

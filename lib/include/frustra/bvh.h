@@ -54,6 +54,7 @@ class Bvh {
     std::uint32_t first = 0;  // leaf: first index into order_; inner: left child
     std::uint32_t count = 0;  // leaf: triangle count; inner: 0
     std::uint32_t right = 0;  // inner: right child
+    std::uint32_t axis = 0;   // inner: the split axis (left holds the lower centroids)
   };
   std::vector<Node> nodes_;
   std::vector<int> order_;

@@ -79,6 +79,7 @@ class FootprintIndex {
 
   const std::vector<Footprint>* footprints_ = nullptr;
   std::vector<Bounds3> padded_;  // per footprint
+  std::vector<std::uint64_t> signatures_;  // per footprint, for irradiance()'s signature
   // Each footprint's edge planes prepared for the camera's many side tests:
   // its section's edges, then its pieces' edges in order, from first_plane_[i].
   std::vector<PreparedOrientation> planes_;
