@@ -139,9 +139,8 @@ int main(int argc, char** argv) {
     render.camera = camera;
     render.threads = threads;
     render.kernel = trace.kernel;
-    int nx, ny, ex, ey;
+    int nx, ny;
     frustra::sample_grid(spp, nx, ny);
-    frustra::sample_grid(std::max(spp, edge_spp), ex, ey);
     if (nx * ny != spp)
       std::cerr << "warning: --spp " << spp << " is rendered as a " << nx << "x" << ny << " grid ("
                 << nx * ny << " samples per pixel)\n";
@@ -159,15 +158,20 @@ int main(int argc, char** argv) {
     if (!ledger_path.empty()) frustra::write_text_file(ledger_path, frustra::report_json(transport, trace) + "\n");
 
     const auto& st = transport.stats;
+    char edges[64] = "no edge sampling";
+    if (camera_stats.edge_grid > 0)
+      std::snprintf(edges, sizeof edges, "%.1f%% of pixels at %d",
+                    100.0 * double(camera_stats.refined_pixels) / (double(film.width) * film.height),
+                    camera_stats.edge_grid);
     std::fprintf(stderr,
                  "frustra: %zu triangles, %llu beams split (%llu quartered, %llu reflected, %llu "
                  "refracted, depth %d), %llu fragments, %zu footprints; load %.2f s, light pass "
-                 "%.2f s, camera pass %.2f s (%dx%d, %d spp, %.1f%% of pixels at %d, %s)\n",
+                 "%.2f s, camera pass %.2f s (%dx%d, %d spp, %s, %s)\n",
                  scene.triangles.size(), (unsigned long long)st.beams,
                  (unsigned long long)st.subdivided, (unsigned long long)st.reflected,
                  (unsigned long long)st.refracted, st.max_generation, (unsigned long long)st.fragments,
                  transport.footprints.size(), load_s, st.seconds, cam_s, film.width, film.height,
-                 nx * ny, 100.0 * double(camera_stats.refined_pixels) / (double(film.width) * film.height), ex * ey, spectral > 0 ? (std::to_string(spectral) + " spectral bands").c_str() : "rgb bands");
+                 nx * ny, edges, spectral > 0 ? (std::to_string(spectral) + " spectral bands").c_str() : "rgb bands");
     std::fprintf(stderr,
                  "predicates (%s kernel): %llu calls, %llu past the float filter to exact "
                  "arithmetic, %llu exactly zero; largest partition correction %.1e\n",

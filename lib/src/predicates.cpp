@@ -53,6 +53,16 @@ Sign naive_sign(ThreadState& st, double x) {
   return counted(st, x > 0.0 ? Sign::Positive : x < 0.0 ? Sign::Negative : Sign::Zero);
 }
 
+// The sign of a 3x3 determinant evaluated as orient3d's expansion, when
+// Shewchuk's static bound on that evaluation (from its permanent) certifies it.
+std::optional<Sign> certified_sign(double det, double permanent) {
+  if (!(permanent > kUnderflowGuard)) return std::nullopt;  // products may have underflowed
+  const double bound = kO3dBound * permanent;
+  if (det > bound) return Sign::Positive;
+  if (-det > bound) return Sign::Negative;
+  return std::nullopt;  // NaN and infinities fail both comparisons
+}
+
 }  // namespace
 
 // The exact stage's fast path. Degenerate scenes are degenerate because their
@@ -120,11 +130,7 @@ Sign orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
                            (std::abs(cdxady) + std::abs(adxcdy)) * std::abs(bdz) +
                            (std::abs(adxbdy) + std::abs(bdxady)) * std::abs(cdz);
   if (st.kernel == Kernel::Double) return naive_sign(st, -det);
-  const double bound = kO3dBound * permanent;
-  if (permanent > kUnderflowGuard) {  // NaN and infinities fail the comparisons below
-    if (det > bound) return Sign::Negative;
-    if (-det > bound) return Sign::Positive;
-  }
+  if (const auto s = certified_sign(det, permanent)) return -*s;
   ++st.stats.filter_failures;
   // Most exact zeros are a plane tested at one of its own points.
   if (a == d || b == d || c == d || a == b || b == c || a == c) return counted(st, Sign::Zero);
@@ -161,11 +167,7 @@ Sign orient3d(const Apex& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   const double permanent = (std::abs(t.x) * (std::abs(yz) + std::abs(zy)) +
                             std::abs(t.y) * (std::abs(zx) + std::abs(xz))) +
                            std::abs(t.z) * (std::abs(xy) + std::abs(yx));
-  if (permanent > kUnderflowGuard) {  // NaN and infinities fail the comparisons
-    const double bound = kO3dBound * permanent;
-    if (det > bound) return Sign::Positive;
-    if (-det > bound) return Sign::Negative;
-  }
+  if (const auto s = certified_sign(det, permanent)) return *s;
   ++st.stats.filter_failures;
   if (b == c || b == d || c == d) return counted(st, Sign::Zero);
   {
@@ -199,11 +201,7 @@ Sign orient3d(const PreparedOrientation& p, const Apex& a, const Vec3& b, const 
   if (st.kernel == Kernel::Double) return ++st.stats.calls, naive_sign(st, det);
   const double permanent =
       (std::abs(w.x) * p.magnitudes.x + std::abs(w.y) * p.magnitudes.y) + std::abs(w.z) * p.magnitudes.z;
-  if (permanent > kUnderflowGuard) {  // NaN and infinities fail the comparisons
-    const double bound = kO3dBound * permanent;
-    if (det > bound) return ++st.stats.calls, Sign::Positive;
-    if (-det > bound) return ++st.stats.calls, Sign::Negative;
-  }
+  if (const auto s = certified_sign(det, permanent)) return ++st.stats.calls, *s;
   return orient3d(a, b, c, x);  // counts the call, and decides
 }
 

@@ -141,6 +141,7 @@ Film render_camera(const Scene& scene, const FootprintIndex& footprints,
   });
   if (stats) {
     stats->refined_pixels = refined;
+    stats->edge_grid = refine ? ex * ey : 0;
     stats->samples = std::uint64_t(width) * height * nx * ny + refined * std::uint64_t(ex * ey);
   }
   return film;

@@ -27,10 +27,12 @@ struct RenderOptions {
   std::function<void(double)> progress;  // fraction of rows done, from any thread
 };
 
-// What a camera pass did: samples taken, and pixels sampled again at edge_spp.
+// What a camera pass did: samples taken, and pixels sampled again as edges
+// (each with edge_grid samples: edge_spp rounded to its grid, 0 when off).
 struct CameraStats {
   std::uint64_t samples = 0;
   std::uint64_t refined_pixels = 0;
+  int edge_grid = 0;
 };
 
 // The strata actually used for `spp`.
