@@ -96,15 +96,56 @@ TEST(Glass, ThinSheetTransmitsUndeviated) {
   EXPECT_NEAR(floor_loss(MaterialKind::Glass, false, flux), 1.0 - passes, 1e-6);
 }
 
+// Cutting a glass fragment into pieces to meet the tolerance must not cull
+// the light that leaves it. A wide slab close under a point light (incidence up
+// to 35 degrees, so every piece is subdivided to the cap): with the pieces of a
+// fragment each below the flux threshold, but the fragments above it, the floor
+// must receive what it receives when nothing is cut. (Before the threshold
+// judged pieces as parts of their uncut fragment one generation down, the
+// pieces' exit beams were culled: the floor lost 84% of the slab's light.)
+TEST(Glass, SubdividingForAccuracyDoesNotCullLight) {
+  Scene s;
+  const int white = add_material(s, Spectrum(0.8));
+  add_quad(s, {-50, 0, -50}, {-50, 0, 50}, {50, 0, 50}, {50, 0, -50}, white);
+  const int g = add_material(s, Spectrum(1.0), MaterialKind::Glass);
+  s.materials[g].thin_walled = false;
+  const double a = 0.5, top = 1.0, bottom = 0.9;
+  add_quad(s, {-a, top, -a}, {-a, top, a}, {a, top, a}, {a, top, -a}, g);
+  add_quad(s, {-a, bottom, -a}, {a, bottom, -a}, {a, bottom, a}, {-a, bottom, a}, g);
+  const Vec3 light(0.05, 2.0, 0.02);  // off the octant planes: the primary beams cut the slab unevenly
+  add_point_light(s, light, Spectrum(1.0));
+  s.finalise();
+  const ConvexPolygon face{{{-a, top, -a}, {-a, top, a}, {a, top, a}, {a, top, -a}}};
+  const double slab = solid_angle(face, light);  // W: the light's intensity is 1 W/sr
+  auto run = [&](int subdivision) {
+    TraceOptions opt;
+    opt.tolerance = 1e-9;  // always cut, to the cap
+    opt.max_fragment_subdivision = subdivision;
+    // Between a fragment's flux (a part of the slab's, cut by the light's
+    // eight primary beams) and a piece's (1/64 of its fragment's).
+    opt.min_flux = slab / (4.0 * kPi) / 64.0;
+    const LightTransport t = trace_lights(s, opt);
+    EXPECT_LE(t.ledger.total().rel_imbalance(), 1e-12);
+    return t;
+  };
+  const LightTransport whole = run(0), cut = run(3);
+  EXPECT_GT(cut.stats.refracted, 16 * whole.stats.refracted);  // the pieces were traced
+  const LedgerEntry w = whole.ledger.total(), c = cut.ledger.total();
+  // What may differ: where each piece samples its Fresnel factor (it varies by
+  // 0.003 over the slab), and the inner bounces, judged on their own flux
+  // (R^2 of the slab's light). Measured: 4e-4 of the slab's light, both.
+  EXPECT_NEAR(c.deposited.x, w.deposited.x, 2e-3 * slab);
+  EXPECT_LE(c.culled.x, w.culled.x + 2e-3 * slab);
+}
+
 // Issue 3, test 1: the faceted glass sphere against the independent reference,
 // rel_rmse <= 3% and |rel_bias| <= 1%. Its caustic's focus (35 times the mean
 // radiance) needs more than the defaults, which are tuned for speed (4.6% at
-// 16 spp): pieces subdivided twice to the tolerance, beams kept down to 1e-8
-// of the light, and 64 samples per pixel across the focus's steep gradients.
+// 16 spp): pieces subdivided twice to the tolerance, and 64 samples per pixel
+// across the focus's steep gradients (2.8%).
 TEST(Glass, GlassSphereCausticAgainstReference) {
   TraceOptions accurate;
   accurate.max_fragment_subdivision = 2;
-  accurate.min_flux = 1e-8;
   const auto run = render_against_reference("s2_glass_sphere", {}, accurate, 64);
   const FilmDifference& d = run.difference;
   testing::print_difference("glass_sphere", d, 0.0127);

@@ -168,9 +168,10 @@ class LightPass {
   // as culled (below the flux threshold) or truncated (beyond the depth cap).
   // `whole` is the fraction of its fragment's flux that the child's piece
   // holds (cut for accuracy, or into wavelength bands), and the parent's share
-  // of the beam it was quartered from: the child is judged as the uncut
-  // fragment of the unquartered beam would be. Its own children are judged on
-  // their own flux: that is what bounds the tree.
+  // is what the parent is of the beam it would be without such cuts (quarters,
+  // pieces, bands, all the way up the tree): the child is judged as that uncut
+  // lineage would be. Cutting for accuracy must not cull light; the flux that
+  // uncut lineage loses at each surface is what bounds the tree.
   bool admit(const Beam& parent, const Spectrum& kept, double whole, BeamResult& out) const {
     if (magnitude(kept) == 0.0 ||
         magnitude(kept) < parent.share * whole * options_.min_flux * light_flux_[parent.light]) {
@@ -188,12 +189,13 @@ class LightPass {
 
   // A child beam from `apex` through `section` (positively oriented from the
   // parent's apex), beyond the plane of `tri`: on the parent's side of it when
-  // reflected, on the far side when transmitted, carrying the flux `kept` with
-  // the per-band shape of `intensity`. False (and nothing spawned) when the
-  // section is degenerate as seen from the new apex.
+  // reflected, on the far side when transmitted, carrying the flux `kept`,
+  // which is the fraction `whole` of what its uncut fragment would send on (see
+  // admit). False (and nothing spawned) when the section is degenerate as seen
+  // from the new apex.
   bool spawn(const Beam& parent, const Apex& apex, ConvexPolygon section, const Triangle& tri,
              bool parent_on_front, BeamKind kind, const std::optional<Vec3>& axis, const Spectrum& kept,
-             std::vector<Beam>& children) const {
+             double whole, std::vector<Beam>& children) const {
     // Seen from a mirror image the section's orientation reverses.
     if (kind == BeamKind::Reflected) std::reverse(section.v.begin(), section.v.end());
     clean_section(section, apex);
@@ -219,6 +221,9 @@ class LightPass {
     const double m = measure(child, child.base());
     if (!(m > 0.0)) return false;
     child.intensity = kept / m;
+    // A piece cut for accuracy (or a band) is judged as part of what the uncut
+    // fragment of the unquartered parent would have spawned, down the tree.
+    child.share = whole;
     child.generation = parent.generation + 1;
     child.kind = kind;
     children.push_back(std::move(child));
@@ -238,7 +243,7 @@ class LightPass {
     // The mirror image of the apex; of an apex at infinity, the reflected direction.
     const Apex image = beam.apex.at_infinity ? Apex::infinite(frustra::reflect(beam.apex.p, glm::normalize(n)))
                                              : Apex(reflect_point(beam.apex.p, tri.v[0], n));
-    if (!spawn(beam, image, piece, tri, front, BeamKind::Reflected, axis, kept, children)) {
+    if (!spawn(beam, image, piece, tri, front, BeamKind::Reflected, axis, kept, whole, children)) {
       out.ledger.culled += kept;  // degenerate as seen from the image: nothing to carry
       ++out.stats.culled;
       return sum(kept);
@@ -328,7 +333,7 @@ class LightPass {
     const Spectrum kept = flux * (1.0 - r);
     if (!admit(beam, kept, whole, out)) return ended + sum(kept);
     // Uniform over the child by construction: its flux over its measure.
-    if (!spawn(beam, apex, piece, tri, front, BeamKind::Refracted, std::nullopt, kept, children)) {
+    if (!spawn(beam, apex, piece, tri, front, BeamKind::Refracted, std::nullopt, kept, whole, children)) {
       out.ledger.culled += kept;
       ++out.stats.culled;
       return ended + sum(kept);

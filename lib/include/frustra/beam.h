@@ -54,9 +54,10 @@ struct Beam {
   std::string parent;  // the beam whose fragment spawned this one; empty for primary beams
   int generation = 0;   // depth in the beam tree (primary = 0)
   int subdivision = 0;  // times the beam was quartered to limit its candidates
-  // The fraction of the unquartered beam this quarter covers: its fragments
-  // are judged by the flux threshold as parts of that beam (quartering bounds
-  // work; it must not cull light). Its children start again at 1.
+  // The fraction this beam is of the beam it would be had nothing on its way
+  // been cut to bound work or for accuracy (quartered, a glass fragment
+  // subdivided, split into bands): the flux threshold judges its fragments as
+  // parts of that uncut beam, since such cuts must not cull light.
   double share = 1.0;
   BeamKind kind = BeamKind::Primary;
 
