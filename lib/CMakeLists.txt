@@ -11,6 +11,7 @@ add_library(frustra SHARED
   src/predicates.cpp
   src/exact_constructions.cpp
   src/polygon.cpp
+  src/ray_field.cpp
   src/scene.cpp
   src/scene_generator.cpp
   src/gltf_loader.cpp

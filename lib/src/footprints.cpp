@@ -45,6 +45,7 @@ std::uint64_t light_signature(const Footprint& f) {
     mix(f.intensity[k]);
     mix(f.extinction[k]);
   }
+  mix(f.density);
   mix(double(f.light));
   mix(f.apex.at_infinity ? 1.0 : 0.0);
   return h;
@@ -159,7 +160,7 @@ Spectrum FootprintIndex::irradiance(const Scene& scene, int tri, const Vec3& x, 
     const double r = std::sqrt(r2);
     const double cos_theta = std::abs(glm::dot(n, d)) / (n_len * r);
     const double fall = f.axis ? scene.lights[f.light].falloff(d / r, *f.axis) : 1.0;
-    e += f.intensity * medium * (fall * cos_theta / r2);
+    e += f.intensity * medium * (f.density * fall * cos_theta / r2);
   });
   return e;
 }

@@ -105,23 +105,18 @@ double solid_angle(const ConvexPolygon& poly, const Vec3& apex) {
   return s;
 }
 
-namespace {
-
-// Twice the vector area of the polygon (the sum of its fan's cross products).
-Vec3 twice_vector_area(const ConvexPolygon& poly) {
+Vec3 vector_area(const ConvexPolygon& poly) {
   Vec3 s(0.0);
   for (std::size_t i = 1; i + 1 < poly.v.size(); ++i)
     s += glm::cross(poly.v[i] - poly.v[0], poly.v[i + 1] - poly.v[0]);
-  return s;
+  return 0.5 * s;
 }
-
-}  // namespace
 
 double beam_measure(const ConvexPolygon& poly, const Apex& apex) {
   if (!apex.at_infinity) return solid_angle(poly, apex.p);
-  return 0.5 * std::abs(glm::dot(twice_vector_area(poly), apex.p));
+  return std::abs(glm::dot(vector_area(poly), apex.p));
 }
 
-double area(const ConvexPolygon& poly) { return 0.5 * glm::length(twice_vector_area(poly)); }
+double area(const ConvexPolygon& poly) { return glm::length(vector_area(poly)); }
 
 }  // namespace frustra

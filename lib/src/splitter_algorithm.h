@@ -34,6 +34,7 @@ struct Parts {
     int triangle;
     typename G::Polygon polygon;
     bool front;
+    bool whole;  // see Fragment::whole
   };
   std::vector<Piece> fragments;
   std::vector<typename G::Polygon> escaped;
@@ -52,6 +53,7 @@ struct Candidate {
   std::vector<typename G::Plane> cone;  // side planes of the occluder's cone, inside positive
   Sign apex_side;                       // side of the triangle's plane the apex is on
   typename G::Polygon clipped;          // the occluder clipped to the beam
+  bool cut_by_near = false;             // part of the triangle lies behind the near plane
 
   // The triangle's plane, oriented so that the apex side is positive.
   typename G::Plane plane_towards_apex() const {
@@ -238,7 +240,7 @@ Parts<G> split(std::span<const Triangle> triangles, std::span<const int> candida
     const Sign s = G::orient(apex, v[0], v[1], v[2]);
     if (s == Sign::Zero) continue;
     // orient3d(v0, v1, v2, apex) is an odd permutation of s.
-    Candidate<G> c{index, &t, v, {}, {}, -s, {}};
+    Candidate<G> c{index, &t, v, {}, {}, -s, {}, false};
     c.occluder.v.assign(v.begin(), v.end());
     if (s == Sign::Negative) std::swap(c.occluder.v[1], c.occluder.v[2]);  // positively oriented
     if (near) {
@@ -249,6 +251,7 @@ Parts<G> split(std::span<const Triangle> triangles, std::span<const int> candida
       if (s0 == Sign::Negative || s1 == Sign::Negative || s2 == Sign::Negative) {
         Polygon beyond;
         split_polygon<G>(c.occluder, *near, &beyond, nullptr);
+        c.cut_by_near = true;
         c.occluder = std::move(beyond);
         normalise_polygon<G>(c.occluder, apex);
         if (c.occluder.empty()) continue;
@@ -285,6 +288,7 @@ Parts<G> split(std::span<const Triangle> triangles, std::span<const int> candida
   for (const Candidate<G>& b : cands) {
     if (b.clipped.empty()) continue;
     pieces.assign(1, b.clipped);
+    bool hidden_in_part = false;  // something in front took (or may have taken) part of it
     for (const Candidate<G>& a : cands) {
       if (&a == &b || a.clipped.empty() || pieces.empty()) continue;
       const Order order = depth_order(a, b);
@@ -297,6 +301,7 @@ Parts<G> split(std::span<const Triangle> triangles, std::span<const int> candida
           next.push_back(piece);
           continue;
         }
+        hidden_in_part = true;
         if (order == Order::AInFront) {
           subtract_cone(piece, a, apex, next);
           continue;
@@ -311,7 +316,8 @@ Parts<G> split(std::span<const Triangle> triangles, std::span<const int> candida
       pieces.swap(next);
     }
     const bool front = b.apex_side == Sign::Positive;
-    for (Polygon& piece : pieces) result.fragments.push_back({b.index, std::move(piece), front});
+    const bool whole = !hidden_in_part && !b.cut_by_near;
+    for (Polygon& piece : pieces) result.fragments.push_back({b.index, std::move(piece), front, whole});
   }
   return result;
 }

@@ -7,6 +7,7 @@
 
 #include "frustra/lights.h"
 #include "frustra/optics.h"
+#include "frustra/ray_field.h"
 #include "frustra/splitter.h"
 
 #include <tbb/global_control.h>
@@ -16,6 +17,7 @@
 #include <atomic>
 #include <cmath>
 #include <chrono>
+#include <functional>
 #include <mutex>
 #include <stdexcept>
 
@@ -62,6 +64,10 @@ std::vector<Beam> subdivide(const Beam& beam) {
     Beam c = beam;
     c.id = beam.id + ".q" + std::to_string(children.size());
     c.corners = std::move(piece.v);
+    if (!beam.rays.empty()) {
+      c.rays.clear();
+      for (const Vec3& q : c.corners) c.rays.push_back(interpolate_ray(beam.base(), beam.rays, q));
+    }
     c.subdivision = beam.subdivision + 1;
     if (whole > 0.0) c.share = beam.share * beam_measure(c.base(), c.apex) / whole;
     children.push_back(std::move(c));
@@ -105,6 +111,20 @@ void clean_section(ConvexPolygon& section, const Apex& apex) {
 Vec3 reflect_point(const Vec3& p, const Vec3& o, const Vec3& n) {
   return p - n * (2.0 * glm::dot(p - o, n) / glm::dot(n, n));
 }
+
+// How a beam's light meets the plane of one of its fragments. For a beam with
+// true rays, `frame` is where its corner rays meet that plane (their true
+// directions interpolate over it); when the fragment is a whole one, it has
+// been recut to where the true rays land, `frame` is its section there, and
+// `density` scales the apex's irradiance to the true rays' (see Footprint).
+struct Landing {
+  std::optional<ConvexPolygon> frame;
+  bool recut = false;
+  double density = 1.0;
+};
+
+// A child's true ray at one of its corners, or nothing when it has none.
+using RayAt = std::function<std::optional<Vec3>(const Vec3&)>;
 
 class LightPass {
  public:
@@ -195,7 +215,7 @@ class LightPass {
   // from the new apex.
   bool spawn(const Beam& parent, const Apex& apex, ConvexPolygon section, const Triangle& tri,
              bool parent_on_front, BeamKind kind, const std::optional<Vec3>& axis, const Spectrum& kept,
-             double whole, std::vector<Beam>& children) const {
+             double whole, const RayAt& ray_at, std::vector<Beam>& children) const {
     // Seen from a mirror image the section's orientation reverses.
     if (kind == BeamKind::Reflected) std::reverse(section.v.begin(), section.v.end());
     clean_section(section, apex);
@@ -203,6 +223,16 @@ class LightPass {
     Beam child;
     child.apex = apex;
     child.corners = std::move(section.v);
+    if (ray_at) {
+      for (const Vec3& q : child.corners) {
+        const std::optional<Vec3> r = ray_at(q);
+        if (!r) {
+          child.rays.clear();
+          break;
+        }
+        child.rays.push_back(glm::normalize(*r));
+      }
+    }
     PointPlane near{tri.v[0], tri.v[1], tri.v[2]};
     const bool toward_front = (kind == BeamKind::Reflected) == parent_on_front;
     child.near = toward_front ? near : near.flipped();
@@ -230,11 +260,18 @@ class LightPass {
     return true;
   }
 
+  // The direction of the light of `beam` arriving at q, a point of a fragment
+  // whose landing is `at`: its true ray where it has them, else the apex's.
+  static Vec3 incoming(const Beam& beam, const Landing& at, const Vec3& q) {
+    if (at.frame && !beam.rays.empty()) return interpolate_ray(*at.frame, beam.rays, q);
+    return beam.apex.at_infinity ? beam.apex.p : glm::normalize(q - beam.apex.p);
+  }
+
   // Sends `kept` of a fragment's flux on as the mirror reflection of `beam` in
   // the plane of `tri`, or books it as ended. Returns the flux that ended here.
   double reflect_piece(const Beam& beam, const ConvexPolygon& piece, const Triangle& tri, bool front,
-                       const Spectrum& factor, const Spectrum& flux, double whole, BeamResult& out,
-                       std::vector<Beam>& children) const {
+                       const Spectrum& factor, const Spectrum& flux, double whole, const Landing& at,
+                       BeamResult& out, std::vector<Beam>& children) const {
     const Spectrum kept = flux * factor;
     if (!admit(beam, kept, whole, out)) return sum(kept);
     const Vec3 n = tri.normal();
@@ -243,7 +280,11 @@ class LightPass {
     // The mirror image of the apex; of an apex at infinity, the reflected direction.
     const Apex image = beam.apex.at_infinity ? Apex::infinite(frustra::reflect(beam.apex.p, glm::normalize(n)))
                                              : Apex(reflect_point(beam.apex.p, tri.v[0], n));
-    if (!spawn(beam, image, piece, tri, front, BeamKind::Reflected, axis, kept, whole, children)) {
+    // The image of a fitted apex is fitted too: the true rays reflect with it.
+    RayAt ray_at;
+    if (!beam.rays.empty())
+      ray_at = [&](const Vec3& q) -> std::optional<Vec3> { return frustra::reflect(incoming(beam, at, q), n); };
+    if (!spawn(beam, image, piece, tri, front, BeamKind::Reflected, axis, kept, whole, ray_at, children)) {
       out.ledger.culled += kept;  // degenerate as seen from the image: nothing to carry
       ++out.stats.culled;
       return sum(kept);
@@ -256,11 +297,12 @@ class LightPass {
   // A glass fragment: Fresnel split into a reflected and a refracted child.
   // Refracted corner rays do not meet in one point; the child's apex is the
   // least-squares fit, and the piece is subdivided while the fit's angular error
-  // or the spread of the Fresnel factor over it exceeds the tolerance. Parallel
+  // or the spread of the Fresnel factor over it exceeds the tolerance; the
+  // child keeps the true refracted ray at each corner (ray_field.h). Parallel
   // rays (an apex at infinity) stay parallel through a flat interface, with one
   // Fresnel factor: exact, with nothing to fit.
   double refract_piece(const Beam& beam, const ConvexPolygon& piece, const Triangle& tri, bool front,
-                       const Material& mat, int depth, double fragment_measure, double scale,
+                       const Material& mat, int depth, double fragment_measure, double scale, const Landing& at,
                        BeamResult& out, std::vector<Beam>& children) {
     const double m = measure(beam, piece);
     const Spectrum flux = beam.intensity * (m * scale);
@@ -277,15 +319,15 @@ class LightPass {
     auto transmitted = [&](const Vec3& d) { return thin ? std::optional<Vec3>(d) : frustra::refract(d, facing, n1, n2); };
     if (beam.apex.at_infinity) {
       const std::optional<Vec3> t = transmitted(beam.apex.p);
-      if (!t) return reflect_piece(beam, piece, tri, front, Spectrum(1.0), flux, whole, out, children);
+      if (!t) return reflect_piece(beam, piece, tri, front, Spectrum(1.0), flux, whole, at, out, children);
       return fresnel_split(beam, piece, tri, front, reflectance(beam.apex.p), Apex::infinite(glm::normalize(*t)),
-                           flux, whole, out, children);
+                           flux, whole, at, {}, out, children);
     }
     std::vector<Vec3> dirs;
     double r_min = 1.0, r_max = 0.0;
     bool any_tir = false, all_tir = true;
     for (const Vec3& q : piece.v) {
-      const Vec3 d = glm::normalize(q - beam.apex.p);
+      const Vec3 d = incoming(beam, at, q);
       const double r = reflectance(d);
       r_min = std::min(r_min, r);
       r_max = std::max(r_max, r);
@@ -298,14 +340,14 @@ class LightPass {
     auto split_on = [&]() {
       double ended = 0.0;
       for (const ConvexPolygon& sub : subdivide(piece))
-        ended += refract_piece(beam, sub, tri, front, mat, depth + 1, fragment_measure, scale, out, children);
+        ended += refract_piece(beam, sub, tri, front, mat, depth + 1, fragment_measure, scale, at, out, children);
       return ended;
     };
     if (any_tir && !all_tir && may_subdivide) return split_on();
     const Vec3 c = piece.centroid();
-    const double r = reflectance(glm::normalize(c - beam.apex.p));
+    const double r = reflectance(incoming(beam, at, c));
     if (all_tir || (any_tir && r >= 1.0))
-      return reflect_piece(beam, piece, tri, front, Spectrum(1.0), flux, whole, out, children);
+      return reflect_piece(beam, piece, tri, front, Spectrum(1.0), flux, whole, at, out, children);
     double error = 0.0;
     Vec3 apex = beam.apex.p;
     if (!thin && dirs.size() == piece.v.size()) {
@@ -317,23 +359,29 @@ class LightPass {
     if (!std::isfinite(apex.x + apex.y + apex.z) || any_tir) {
       // At the subdivision cap with a fit that failed: the centroid's refracted
       // ray, traced back as far as the parent's apex lies.
-      const Vec3 d = glm::normalize(c - beam.apex.p);
+      const Vec3 d = incoming(beam, at, c);
       const std::optional<Vec3> t = transmitted(d);
       apex = c - (t ? *t : d) * glm::length(c - beam.apex.p);
     }
-    return fresnel_split(beam, piece, tri, front, r, apex, flux, whole, out, children);
+    // A fitted apex, or one a thin sheet passes on from a parent with true
+    // rays: the child carries them on.
+    RayAt ray_at;
+    if (!thin || !beam.rays.empty())
+      ray_at = [&](const Vec3& q) { return transmitted(incoming(beam, at, q)); };
+    return fresnel_split(beam, piece, tri, front, r, apex, flux, whole, at, ray_at, out, children);
   }
 
   // Reflects r of a glass piece's flux and sends the rest on as a refracted
   // child from `apex`. Returns the flux that ended here.
+  // `ray_at` gives the child's true rays, if it has any.
   double fresnel_split(const Beam& beam, const ConvexPolygon& piece, const Triangle& tri, bool front, double r,
-                       const Apex& apex, const Spectrum& flux, double whole, BeamResult& out,
-                       std::vector<Beam>& children) const {
-    double ended = reflect_piece(beam, piece, tri, front, Spectrum(r), flux, whole, out, children);
+                       const Apex& apex, const Spectrum& flux, double whole, const Landing& at, const RayAt& ray_at,
+                       BeamResult& out, std::vector<Beam>& children) const {
+    double ended = reflect_piece(beam, piece, tri, front, Spectrum(r), flux, whole, at, out, children);
     const Spectrum kept = flux * (1.0 - r);
     if (!admit(beam, kept, whole, out)) return ended + sum(kept);
     // Uniform over the child by construction: its flux over its measure.
-    if (!spawn(beam, apex, piece, tri, front, BeamKind::Refracted, std::nullopt, kept, whole, children)) {
+    if (!spawn(beam, apex, piece, tri, front, BeamKind::Refracted, std::nullopt, kept, whole, ray_at, children)) {
       out.ledger.culled += kept;
       ++out.stats.culled;
       return ended + sum(kept);
@@ -347,9 +395,10 @@ class LightPass {
   // back of a one-sided surface, reflected by a mirror, split by glass,
   // deposited on a diffuse surface (as a piece of the beam's footprint on the
   // triangle, indexed by `current`). `whole` is the fraction of its uncut
-  // fragment that frag is (see admit). Returns the flux that ended here.
+  // fragment that frag is (see admit); `at`, how the beam's light lands on it.
+  // Returns the flux that ended here.
   double book_fragment(const Beam& beam, Fragment& frag, const Spectrum& flux, double scale, double whole,
-                       BeamResult& out, std::vector<Beam>& children, std::size_t& current) {
+                       const Landing& at, BeamResult& out, std::vector<Beam>& children, std::size_t& current) {
     const Triangle& tri = scene_.triangles[frag.triangle];
     const Material& mat = scene_.materials[tri.material];
     if (!frag.front && !mat.double_sided && mat.kind != MaterialKind::Glass) {
@@ -359,12 +408,12 @@ class LightPass {
     if (mat.kind == MaterialKind::Mirror) {
       out.ledger.absorbed += flux * (Spectrum(1.0) - mat.base_color);
       return sum(flux * (Spectrum(1.0) - mat.base_color)) +
-             reflect_piece(beam, frag.polygon, tri, frag.front, mat.base_color, flux, whole, out, children);
+             reflect_piece(beam, frag.polygon, tri, frag.front, mat.base_color, flux, whole, at, out, children);
     }
     if (mat.kind == MaterialKind::Glass) {
       const double uncut = measure(beam, frag.polygon) / whole;
       if (!mat.dispersive() || beam.band >= 0)
-        return refract_piece(beam, frag.polygon, tri, frag.front, mat, 0, uncut, scale, out, children);
+        return refract_piece(beam, frag.polygon, tri, frag.front, mat, 0, uncut, scale, at, out, children);
       // Dispersion: one beam per band from here on, each with its share of
       // every channel (the shares sum to one, so the flux is unchanged).
       double ended = 0.0;
@@ -373,7 +422,7 @@ class LightPass {
         banded.band = int(k);
         banded.intensity *= options_.bands.colour[k];
         ended += refract_piece(banded, frag.polygon, tri, frag.front, mat, 0, uncut * double(options_.bands.size()),
-                               scale, out, children);
+                               scale, at, out, children);
       }
       return ended;
     }
@@ -386,7 +435,8 @@ class LightPass {
       f.beam = beam.id;
       f.front = frag.front;
       f.apex = beam.apex;
-      f.beam_section = beam.base();
+      f.beam_section = at.recut ? *at.frame : beam.base();
+      f.density = at.density;
       f.intensity = beam.intensity;
       f.axis = beam.axis;
       if (beam.medium >= 0 && scene_.materials[beam.medium].attenuates()) {
@@ -407,8 +457,8 @@ class LightPass {
   // and any child beams (which need one intensity) take it at the centroids of
   // pieces small enough that it varies by no more than the tolerance over
   // each. What the medium takes is booked as absorbed.
-  double book_in_medium(const Beam& beam, Fragment& frag, const Spectrum& flux, double scale, BeamResult& out,
-                        std::vector<Beam>& children, std::size_t& current) {
+  double book_in_medium(const Beam& beam, Fragment& frag, const Spectrum& flux, double scale, const Landing& at,
+                        BeamResult& out, std::vector<Beam>& children, std::size_t& current) {
     const Material& medium = scene_.materials[beam.medium];
     const Spectrum k = medium.extinction();
     std::vector<std::pair<ConvexPolygon, Spectrum>> pieces;
@@ -427,13 +477,14 @@ class LightPass {
     for (int c = 0; c < 3; ++c) left[c] = arrived[c] != 0.0 ? left[c] * flux[c] / arrived[c] : 0.0;
     out.ledger.absorbed += flux - left;
     double ended = sum(flux - left);
-    if (deposits) return ended + book_fragment(beam, frag, left, scale, 1.0, out, children, current);
+    if (deposits) return ended + book_fragment(beam, frag, left, scale, 1.0, at, out, children, current);
     for (auto& [piece, t] : pieces) {
       Beam tinted = beam;
       tinted.intensity *= t;
-      Fragment part{frag.triangle, piece, frag.front};
+      Fragment part{frag.triangle, piece, frag.front, false};
       const double whole = measure(beam, piece) / std::max(measure(beam, frag.polygon), 1e-300);
-      ended += book_fragment(tinted, part, flux_through(tinted, piece) * scale, scale, whole, out, children, current);
+      ended += book_fragment(tinted, part, flux_through(tinted, piece) * scale, scale, whole, at, out, children,
+                             current);
     }
     return ended;
   }
@@ -457,6 +508,44 @@ class LightPass {
     out.emplace_back(poly, transmittance(extinction, path_in_medium(beam.apex, *beam.near, poly.centroid())));
   }
 
+  // How the light of `beam` lands on `frag`; for a beam with true rays, a
+  // whole fragment is recut to where they land: its triangle clipped by the
+  // planes through the apex and the true rays' hits on its plane (on that
+  // plane, the lines through the hits, which two beams sharing a side share),
+  // carrying the flux the true rays bring it. Only the whole ones: where
+  // something in front took part of a fragment, the split's shadow lines are
+  // the apex's, and the fragment stays as it is.
+  Landing land(const Beam& beam, Fragment& frag) const {
+    Landing at;
+    if (beam.rays.empty()) return at;
+    const Triangle& tri = scene_.triangles[frag.triangle];
+    const Vec3 n = tri.normal();
+    const ConvexPolygon section = beam.base();
+    std::optional<ConvexPolygon> cone = ray_hits(section, beam.apex, tri.v[0], n);
+    std::optional<ConvexPolygon> truth = ray_hits(section, beam.rays, tri.v[0], n);
+    if (!cone) return at;
+    at.frame = std::move(cone);
+    // Where the true rays cross a focal line before the plane, their hits
+    // wind the other way: no recut (the fitted cone is all there is).
+    if (!frag.whole || !truth || glm::dot(vector_area(*truth), n) * glm::dot(vector_area(*at.frame), n) <= 0.0)
+      return at;
+    ConvexPolygon recut{{tri.v[0], tri.v[1], tri.v[2]}};
+    orient_positive(recut, beam.apex);
+    for (std::size_t k = 0; k < truth->v.size() && !recut.empty(); ++k)
+      recut = clip(recut, PointPlane{beam.apex, truth->v[k], truth->v[(k + 1) % truth->v.size()]});
+    normalise_against(recut, beam.apex);
+    if (recut.empty()) return at;
+    // The apex's rays through the section cover its hits `cone`; the true
+    // rays cover `truth`: so much denser (or sparser) is their light.
+    const double m_cone = measure(beam, *at.frame), m_true = measure(beam, *truth);
+    if (!(m_cone > 0.0) || !(m_true > 0.0)) return at;
+    frag.polygon = std::move(recut);
+    at.frame = std::move(truth);
+    at.recut = true;
+    at.density = m_cone / m_true;
+    return at;
+  }
+
   void split_and_book(const Beam& beam, const std::vector<int>& candidates, BeamResult& out,
                       std::vector<Beam>& reflected) {
     const PredicateStats before = predicate_stats();
@@ -478,15 +567,22 @@ class LightPass {
     // therefore scaled to carry exactly what the beam carries (the largest
     // scaling is reported; the partition tests bound it on ordinary beams).
     // (The scale is a ratio of measures, the same for every band.)
+    // Recut fragments (see land) carry what the true rays bring them: their
+    // flux too is scaled to add up to the beam's (the partition correction
+    // reported is the split's own).
     std::vector<Spectrum> escaped_flux, fragment_flux;
-    double parts = 0.0;
+    std::vector<Landing> landings;
+    double parts = 0.0, split_parts = 0.0;
     for (const ConvexPolygon& piece : split.escaped) {
       const double m = measure(beam, piece);
       escaped_flux.push_back(beam.intensity * m);
       parts += m;
     }
-    for (const Fragment& frag : split.fragments) {
-      const double m = measure(beam, frag.polygon);
+    split_parts = parts;
+    for (Fragment& frag : split.fragments) {
+      split_parts += measure(beam, frag.polygon);
+      landings.push_back(land(beam, frag));
+      const double m = measure(beam, frag.polygon) * landings.back().density;
       fragment_flux.push_back(beam.intensity * m);
       parts += m;
     }
@@ -503,10 +599,11 @@ class LightPass {
     // Reported as the audits measure it (splitter.h): for a needle, relative to
     // its width squared. That is at most |scale - 1|, so it is worked out only
     // when it may raise the maximum.
-    if (std::abs(scale - 1.0) > out.stats.max_partition_error)
+    const double split_scale = split_parts > 0.0 ? carried / split_parts : 1.0;
+    if (std::abs(split_scale - 1.0) > out.stats.max_partition_error)
       out.stats.max_partition_error =
           std::max(out.stats.max_partition_error,
-                   std::abs(scale - 1.0) * beam_measure(beam.base(), beam.apex) / measure_scale(beam));
+                   std::abs(split_scale - 1.0) * beam_measure(beam.base(), beam.apex) / measure_scale(beam));
     for (const Spectrum& f : escaped_flux) {
       out.ledger.escaped += f * scale;
       finished += sum(f) * scale;
@@ -516,11 +613,13 @@ class LightPass {
     for (std::size_t fi = 0; fi < split.fragments.size(); ++fi) {
       Fragment& frag = split.fragments[fi];
       const Spectrum flux = fragment_flux[fi] * scale;
+      const Landing& at = landings[fi];
+      const double cut_scale = scale * at.density;
       if (beam.medium < 0 || !beam.near || !scene_.materials[beam.medium].attenuates()) {
-        finished += book_fragment(beam, frag, flux, scale, 1.0, out, reflected, current);
+        finished += book_fragment(beam, frag, flux, cut_scale, 1.0, at, out, reflected, current);
         continue;
       }
-      finished += book_in_medium(beam, frag, flux, scale, out, reflected, current);
+      finished += book_in_medium(beam, frag, flux, cut_scale, at, out, reflected, current);
     }
     for (std::size_t i = 0; i < reflected.size(); ++i) {
       reflected[i].id = beam.id + "." + std::to_string(i);

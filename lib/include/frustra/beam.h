@@ -25,6 +25,10 @@ struct Beam {
   // reused, so the side planes are exact functions of stored doubles and two
   // beams sharing a side share it bit for bit.
   std::vector<Vec3> corners;
+  // The true unit direction of the light at each corner when the apex is only
+  // a fitted one (refracted beams and what they become; see ray_field.h);
+  // empty when every ray of the beam comes from the apex.
+  std::vector<Vec3> rays;
   // The surface the beam left (a mirror's plane), oriented so that the beam
   // travels into its positive side: only geometry strictly beyond it can be hit.
   // None for primary beams, whose apex is the light itself.

@@ -33,6 +33,11 @@ struct Footprint {
   ConvexPolygon beam_section;         // the beam's corners, for the half-open rule
   Spectrum intensity{0.0};            // W/sr (W/m^2 at infinity) before the falloff
   std::optional<Vec3> axis;           // the spot falloff's axis in the beam's frame
+  // For a beam with true rays (ray_field.h), the pieces and the section are
+  // where those rays land, and the irradiance is the apex's times this: the
+  // area the apex's rays cut out of the triangle's plane over the area the
+  // true rays cut out of it. 1 otherwise.
+  double density = 1.0;
   // Inside an attenuating medium: where the beam entered it, and the medium's
   // extinction, so that Beer-Lambert is applied exactly at each point.
   std::optional<PointPlane> medium_entry;

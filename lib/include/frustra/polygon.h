@@ -91,7 +91,8 @@ double solid_angle(const Vec3& apex, const Vec3& a, const Vec3& b, const Vec3& c
 // through the polygon is its intensity per unit of this measure times it.
 double beam_measure(const ConvexPolygon& poly, const Apex& apex);
 
-// Area of the polygon (m^2).
+// Area of the polygon (m^2), and its vector area (normal to it, by its winding).
 double area(const ConvexPolygon& poly);
+Vec3 vector_area(const ConvexPolygon& poly);
 
 }  // namespace frustra

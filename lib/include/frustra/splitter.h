@@ -26,6 +26,10 @@ struct Fragment {
   int triangle = -1;
   ConvexPolygon polygon;  // on the triangle's plane; positively oriented, strictly convex
   bool front = true;      // the apex sees the triangle's front (normal) side
+  // All of the triangle that lies inside the beam: nothing in front of it took
+  // any of it (or may have: conservative), and no near plane cut it. Such a
+  // fragment's edges are the triangle's and the beam's sides only.
+  bool whole = false;
 };
 
 struct SplitResult {

@@ -1,0 +1,61 @@
+#include "frustra/ray_field.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace frustra {
+namespace {
+
+template <class Direction>
+std::optional<ConvexPolygon> hits(const ConvexPolygon& origins, Direction&& dir, const Vec3& point,
+                                  const Vec3& normal) {
+  ConvexPolygon out;
+  out.v.reserve(origins.v.size());
+  for (std::size_t i = 0; i < origins.v.size(); ++i) {
+    const Vec3& o = origins.v[i];
+    const Vec3 d = dir(i);
+    const double t = glm::dot(point - o, normal) / glm::dot(d, normal);
+    if (!(t > 0.0) || !std::isfinite(t)) return std::nullopt;
+    out.v.push_back(o + d * t);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::optional<ConvexPolygon> ray_hits(const ConvexPolygon& origins, std::span<const Vec3> dirs, const Vec3& point,
+                                      const Vec3& normal) {
+  if (dirs.size() != origins.v.size()) return std::nullopt;
+  return hits(origins, [&](std::size_t i) { return dirs[i]; }, point, normal);
+}
+
+std::optional<ConvexPolygon> ray_hits(const ConvexPolygon& origins, const Apex& apex, const Vec3& point,
+                                      const Vec3& normal) {
+  return hits(origins, [&](std::size_t i) { return apex.ray_to(origins.v[i]); }, point, normal);
+}
+
+Vec3 interpolate_ray(const ConvexPolygon& frame, std::span<const Vec3> dirs, const Vec3& x) {
+  // The fan triangle whose smallest barycentric coordinate of x is largest:
+  // the one that holds x, or for a point just outside (rounding) the nearest.
+  // The field is continuous across the fan's diagonals, so near one either
+  // choice gives the same ray to rounding: a construction, not a decision.
+  double best = -INFINITY;
+  Vec3 d = dirs[0];
+  for (std::size_t j = 1; j + 1 < frame.v.size(); ++j) {
+    const Vec3 &a = frame.v[0], &b = frame.v[j], &c = frame.v[j + 1];
+    const Vec3 n = glm::cross(b - a, c - a);
+    const double nn = glm::dot(n, n);
+    if (!(nn > 0.0)) continue;
+    const double wb = glm::dot(glm::cross(x - a, c - a), n) / nn;
+    const double wc = glm::dot(glm::cross(b - a, x - a), n) / nn;
+    const double wa = 1.0 - wb - wc;
+    const double worst = std::min({wa, wb, wc});
+    if (worst <= best) continue;
+    best = worst;
+    d = dirs[0] * wa + dirs[j] * wb + dirs[j + 1] * wc;
+  }
+  return glm::normalize(d);
+}
+
+}  // namespace frustra
