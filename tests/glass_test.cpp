@@ -1,6 +1,8 @@
+#include "frustra/footprints.h"
 #include "frustra/gltf_loader.h"
 #include "frustra/image_io.h"
 #include "frustra/optics.h"
+#include "frustra/ray_field.h"
 #include "frustra/renderer.h"
 #include "frustra/tracer.h"
 #include "support/reference.h"
@@ -96,6 +98,109 @@ TEST(Glass, ThinSheetTransmitsUndeviated) {
   EXPECT_NEAR(floor_loss(MaterialKind::Glass, false, flux), 1.0 - passes, 1e-6);
 }
 
+TEST(RayField, RaysAlongASharedEdgeDependOnThatEdgeOnly) {
+  // Two triangles share the edge a-b; their third rays differ wildly. On the
+  // edge both give the same ray (to rounding), so light leaving them tiles.
+  const Vec3 a(0, 0, 0), b(1, 0.2, 0), c(0.3, 1, 0.1), d(0.6, -1, -0.1);
+  const Vec3 ra = glm::normalize(Vec3(0.1, -1, 0.05)), rb = glm::normalize(Vec3(-0.2, -1, 0));
+  const std::vector<Vec3> left{ra, rb, glm::normalize(Vec3(1, -1, 1))};
+  const std::vector<Vec3> right{rb, ra, glm::normalize(Vec3(-1, -0.2, 0))};
+  const ConvexPolygon l{{a, b, c}}, r{{b, a, d}};
+  for (double s : {0.0, 0.1, 0.37, 0.5, 0.93, 1.0}) {
+    const Vec3 x = a + (b - a) * s;
+    const Vec3 dl = interpolate_ray(l, left, x), dr = interpolate_ray(r, right, x);
+    EXPECT_LT(glm::length(dl - dr), 1e-15) << s;
+    EXPECT_LT(glm::length(dl - glm::normalize(ra * (1 - s) + rb * s)), 1e-15) << s;
+  }
+  // Inside, every ray of the three counts.
+  const Vec3 inside = (a + b + c) / 3.0;
+  EXPECT_GT(glm::length(interpolate_ray(l, left, inside) - glm::normalize(ra + rb)), 0.1);
+}
+
+TEST(RayField, HitsOnAPlane) {
+  const ConvexPolygon origins{{{0, 1, 0}, {1, 1, 0}, {0, 1, 1}}};
+  const std::vector<Vec3> down{{0, -1, 0}, {0, -2, 0}, {1, -1, 0}};
+  const auto hits = ray_hits(origins, down, {5, 0, 5}, {0, 1, 0});
+  ASSERT_TRUE(hits);
+  EXPECT_EQ(hits->v[0], Vec3(0, 0, 0));
+  EXPECT_EQ(hits->v[1], Vec3(1, 0, 0));
+  EXPECT_EQ(hits->v[2], Vec3(1, 0, 1));
+  // Along the plane, or away from it: no hits.
+  EXPECT_FALSE(ray_hits(origins, std::vector<Vec3>{{0, -1, 0}, {1, 0, 0}, {0, -1, 0}}, {0, 0, 0}, {0, 1, 0}));
+  EXPECT_FALSE(ray_hits(origins, std::vector<Vec3>{{0, -1, 0}, {0, 1, 0}, {0, -1, 0}}, {0, 0, 0}, {0, 1, 0}));
+  // The apex's rays.
+  const auto cone = ray_hits(origins, Apex(Vec3(0, 2, 0)), {0, 0, 0}, {0, 1, 0});
+  ASSERT_TRUE(cone);
+  EXPECT_EQ(cone->v[1], Vec3(2, 0, 0));
+}
+
+// The exact irradiance under a thick glass slab (a point light over it, the
+// floor under it, one pass through both faces: refracted twice). The rays a
+// flat interface refracts from a point do not meet in one; with a fitted apex
+// alone, neighbouring beams overlapped or left gaps on the floor (100% off
+// at any subdivision). With the true rays the error is that of cutting: it
+// falls as the pieces shrink.
+TEST(Glass, ThroughAThickSlabTheIrradianceIsExact) {
+  const double h = 3.0, top = 2.0, bottom = 1.5, ior = 1.5, a = 3.0;
+  Scene s;
+  const int white = add_material(s, Spectrum(0.8));
+  add_quad(s, {-20, 0, -20}, {-20, 0, 20}, {20, 0, 20}, {20, 0, -20}, white);
+  const int g = add_material(s, Spectrum(1.0), MaterialKind::Glass);
+  s.materials[g].thin_walled = false;
+  s.materials[g].ior = ior;
+  add_quad(s, {-a, top, -a}, {-a, top, a}, {a, top, a}, {a, top, -a}, g);
+  add_quad(s, {-a, bottom, -a}, {a, bottom, -a}, {a, bottom, a}, {-a, bottom, a}, g);
+  add_point_light(s, {0, h, 0}, Spectrum(1.0));
+  s.finalise();
+  // The floor's distance from the axis of a ray leaving the light at angle t.
+  auto offset = [&](double t) {
+    return (h - top + bottom) * std::tan(t) + (top - bottom) * std::tan(std::asin(std::sin(t) / ior));
+  };
+  auto exact = [&](double rho) {
+    double lo = 0.0, hi = 1.5;
+    for (int i = 0; i < 100; ++i) (offset(0.5 * (lo + hi)) < rho ? lo : hi) = 0.5 * (lo + hi);
+    const double t = 0.5 * (lo + hi), inside = std::asin(std::sin(t) / ior), dt = 1e-6;
+    const double transmitted =
+        (1 - fresnel_dielectric(std::cos(t), 1.0, ior)) * (1 - fresnel_dielectric(std::cos(inside), ior, 1.0));
+    return transmitted * std::sin(t) / (rho * (offset(t + dt) - offset(t - dt)) / (2 * dt));
+  };
+  struct Error {
+    double worst = 0.0, rms = 0.0;
+  };
+  auto error = [&](int subdivision) {
+    TraceOptions opt;
+    opt.max_depth = 2;  // light, top, bottom: the inner bounces are truncated
+    opt.max_fragment_subdivision = subdivision;
+    const LightTransport t = trace_lights(s, opt);
+    EXPECT_LE(t.ledger.total().rel_imbalance(), 1e-12);
+    const FootprintIndex index(t.footprints, s.triangles);
+    Error e;
+    int n = 0;
+    for (double rho = 0.03; rho < 2.0; rho += 0.049)
+      for (double phi = 0.1; phi < 6.28; phi += 0.41) {
+        const Vec3 x(rho * std::cos(phi), 0.0, rho * std::sin(phi));
+        const int tri = x.x <= x.z ? 0 : 1;  // the floor's two triangles meet along x = z
+        const double rel = index.irradiance(s, tri, x, true).x / exact(rho) - 1.0;
+        e.worst = std::max(e.worst, std::abs(rel));
+        e.rms += rel * rel;
+        ++n;
+      }
+    e.rms = std::sqrt(e.rms / n);
+    return e;
+  };
+  const Error coarse = error(2), fine = error(3);
+  std::printf("slab: subdivision 2: worst %.4f rms %.4f; 3: worst %.4f rms %.4f\n", coarse.worst, coarse.rms,
+              fine.worst, fine.rms);
+  // Measured 0.071 and 0.034 (the fitted apex alone, cut twice: 1.04 and
+  // 0.26 over a sparser grid, from gaps and overlaps). What is left: the octant beams through the slab's top are wide
+  // (up to 71 degrees), and where a piece meets two smaller ones the refracted
+  // ray at their common corner is not its sides' interpolation (1.24 at one
+  // point of 1,600 after two cuts).
+  EXPECT_LT(fine.worst, 0.08);
+  EXPECT_LT(fine.rms, 0.04);
+  EXPECT_LT(fine.rms, 0.5 * coarse.rms);
+}
+
 // Cutting a glass fragment into pieces to meet the tolerance must not cull
 // the light that leaves it. A wide slab close under a point light (incidence up
 // to 35 degrees, so every piece is subdivided to the cap): with the pieces of a
@@ -139,19 +244,16 @@ TEST(Glass, SubdividingForAccuracyDoesNotCullLight) {
 }
 
 // Issue 3, test 1: the faceted glass sphere against the independent reference,
-// rel_rmse <= 3% and |rel_bias| <= 1%. Its caustic's focus (35 times the mean
-// radiance) needs more than the defaults, which are tuned for speed (4.6% at
-// 16 spp): pieces subdivided twice to the tolerance, and 64 samples per pixel
-// across the focus's steep gradients (2.8%).
+// rel_rmse <= 3% and |rel_bias| <= 1%, with the defaults (measured 2.1%; the
+// reference's own noise is 1.27%). Its caustic's focus is 35 times the mean
+// radiance: before refracted beams kept their true rays, the defaults gave 3.6%.
 TEST(Glass, GlassSphereCausticAgainstReference) {
-  TraceOptions accurate;
-  accurate.max_fragment_subdivision = 2;
-  const auto run = render_against_reference("s2_glass_sphere", {}, accurate, 64);
+  const auto run = render_against_reference("s2_glass_sphere");
   const FilmDifference& d = run.difference;
   testing::print_difference("glass_sphere", d, 0.0127);
   EXPECT_GT(run.transport.stats.refracted, 1000u);
   EXPECT_LE(run.transport.ledger.total().rel_imbalance(), 1e-12);
-  EXPECT_LE(d.rel_rmse, 0.03);
+  EXPECT_LE(d.rel_rmse, 0.025);
   EXPECT_LE(std::abs(d.rel_bias), 0.01);
 }
 
