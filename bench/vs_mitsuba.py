@@ -40,7 +40,7 @@ import numpy as np
 # frustra's settings per scene: the ones that reach the lowest error soonest
 # (see the README's performance section).
 FRUSTRA_ARGS = {
-    "s2_glass_sphere": ["--spp", "16", "--edge-spp", "1"],
+    "s2_glass_sphere": [],
     "s3_mirror_shadow": [],
 }
 
