@@ -188,10 +188,12 @@ class LightPass {
   // as culled (below the flux threshold) or truncated (beyond the depth cap).
   // `whole` is the fraction of its fragment's flux that the child's piece
   // holds (cut for accuracy, or into wavelength bands), and the parent's share
-  // is what the parent is of the beam it would be without such cuts (quarters,
-  // pieces, bands, all the way up the tree): the child is judged as that uncut
-  // lineage would be. Cutting for accuracy must not cull light; the flux that
-  // uncut lineage loses at each surface is what bounds the tree.
+  // is what the parent is of the beam its parent's uncut fragment would have
+  // spawned (its quarters, pieces and bands): the child is judged as the uncut
+  // fragment of that beam would be. Cutting for accuracy must not cull light.
+  // Cuts are undone one generation down, no further: undoing every cut up the
+  // tree lets chains of total internal reflection (which lose no flux) run to
+  // the depth cap, 30 times the beams on the glass sphere.
   bool admit(const Beam& parent, const Spectrum& kept, double whole, BeamResult& out) const {
     if (magnitude(kept) == 0.0 ||
         magnitude(kept) < parent.share * whole * options_.min_flux * light_flux_[parent.light]) {
@@ -251,8 +253,8 @@ class LightPass {
     const double m = measure(child, child.base());
     if (!(m > 0.0)) return false;
     child.intensity = kept / m;
-    // A piece cut for accuracy (or a band) is judged as part of what the uncut
-    // fragment of the unquartered parent would have spawned, down the tree.
+    // A piece cut for accuracy (or a band) is judged as part of what the
+    // uncut fragment would have spawned (see admit).
     child.share = whole;
     child.generation = parent.generation + 1;
     child.kind = kind;
@@ -534,7 +536,12 @@ class LightPass {
     for (std::size_t k = 0; k < truth->v.size() && !recut.empty(); ++k)
       recut = clip(recut, PointPlane{beam.apex, truth->v[k], truth->v[(k + 1) % truth->v.size()]});
     normalise_against(recut, beam.apex);
-    if (recut.empty()) return at;
+    if (recut.empty()) {
+      // The true rays miss the triangle: their light lands on its neighbours.
+      frag.polygon.v.clear();
+      at.recut = true;
+      return at;
+    }
     // The apex's rays through the section cover its hits `cone`; the true
     // rays cover `truth`: so much denser (or sparser) is their light.
     const double m_cone = measure(beam, *at.frame), m_true = measure(beam, *truth);
@@ -614,6 +621,7 @@ class LightPass {
       Fragment& frag = split.fragments[fi];
       const Spectrum flux = fragment_flux[fi] * scale;
       const Landing& at = landings[fi];
+      if (frag.polygon.empty()) continue;  // recut to nothing (see land)
       const double cut_scale = scale * at.density;
       if (beam.medium < 0 || !beam.near || !scene_.materials[beam.medium].attenuates()) {
         finished += book_fragment(beam, frag, flux, cut_scale, 1.0, at, out, reflected, current);

@@ -58,10 +58,11 @@ struct Beam {
   std::string parent;  // the beam whose fragment spawned this one; empty for primary beams
   int generation = 0;   // depth in the beam tree (primary = 0)
   int subdivision = 0;  // times the beam was quartered to limit its candidates
-  // The fraction this beam is of the beam it would be had nothing on its way
-  // been cut to bound work or for accuracy (quartered, a glass fragment
-  // subdivided, split into bands): the flux threshold judges its fragments as
-  // parts of that uncut beam, since such cuts must not cull light.
+  // The fraction this beam is of the beam it would be had its parent's
+  // fragment not been cut for accuracy (a glass fragment subdivided, split into
+  // bands) and had it not been quartered to bound work: the flux threshold
+  // judges its fragments as parts of that uncut beam, since such cuts must not
+  // cull light.
   double share = 1.0;
   BeamKind kind = BeamKind::Primary;
 
