@@ -21,8 +21,10 @@ add_executable(frustra_tests
   shard_test.cpp)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(tinyobjloader CONFIG REQUIRED)
+# CGAL: the predicates' exact stage is checked against its exact predicate.
+find_package(CGAL 5.5 REQUIRED)
 target_link_libraries(frustra_tests PRIVATE frustra::frustra GTest::gtest_main nlohmann_json::nlohmann_json
-  tinyobjloader::tinyobjloader_double)
+  tinyobjloader::tinyobjloader_double CGAL::CGAL)
 target_include_directories(frustra_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(frustra_tests PRIVATE -Wall -Wextra)
 target_compile_definitions(frustra_tests PRIVATE FRUSTRA_DATA_DIR="${PROJECT_SOURCE_DIR}/data"

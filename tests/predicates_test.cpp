@@ -1,5 +1,6 @@
 #include "frustra/predicates.h"
 
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -69,6 +70,59 @@ TEST(Predicates, ExactlyCoplanarIsZero) {
     ASSERT_EQ(orient3d(o, o + e1, o + e2, o + e1 * s + e2 * t), Sign::Zero);
   }
   EXPECT_GE(predicate_stats().filter_failures - failures_before, 1900u);
+}
+
+// The exact stage against CGAL's exact predicate, on near-coplanar points whose
+// differences are exact doubles but not on one coarse grid (constructed
+// vertices), and with one far point whose differences are not exact doubles:
+// the exact sum decides these, and must agree every time.
+TEST(Predicates, ExactStageAgreesWithCgal) {
+  using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::uniform_int_distribution<int> scale(-30, 30);
+  const std::uint64_t failures_before = predicate_stats().filter_failures;
+  int zeros = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const double unit = std::ldexp(1.0, scale(rng));
+    const Vec3 a(u(rng) * unit, u(rng) * unit, u(rng) * unit);
+    const Vec3 e1(u(rng), u(rng), u(rng)), e2(u(rng), u(rng), u(rng));
+    // Nearly on the plane of a, a + e1, a + e2 (rounded there), or exactly on it.
+    const double s = u(rng), t = u(rng);
+    const Vec3 b = a + e1 * (unit * 1e-3), c = a + e2 * (unit * 1e-3);
+    Vec3 d = a + (b - a) * s + (c - a) * t;
+    if (k % 4 == 0) d = b + (b - a);  // exactly collinear with a and b: coplanar
+    Vec3 p = a;
+    if (k % 4 >= 2) {
+      // A far point (a beam's apex seen from a fragment): its differences to
+      // the others are not exact doubles. On a grid of 2^-20 the near ones
+      // make d = c + (c - b) exact, so k % 4 == 2 is exactly coplanar.
+      p = a * 1e6 + Vec3(u(rng), u(rng), u(rng));
+      auto grid = [&](const Vec3& v) { return glm::round(v * 0x1p20) * 0x1p-20; };
+      const Vec3 bg = grid(b), cg = grid(c);
+      d = k % 4 == 2 ? cg + (cg - bg) : d;
+      const Sign ours = orient3d(p, bg, cg, d);
+      const CGAL::Orientation theirs = CGAL::orientation(K::Point_3(p.x, p.y, p.z), K::Point_3(bg.x, bg.y, bg.z),
+                                                         K::Point_3(cg.x, cg.y, cg.z), K::Point_3(d.x, d.y, d.z));
+      ASSERT_EQ(ours, theirs == CGAL::POSITIVE ? Sign::Positive : theirs == CGAL::NEGATIVE ? Sign::Negative
+                                                                                          : Sign::Zero)
+          << k;
+      zeros += theirs == CGAL::ZERO;
+      continue;
+    }
+    const Sign ours = orient3d(a, b, c, d);
+    const CGAL::Orientation theirs = CGAL::orientation(K::Point_3(a.x, a.y, a.z), K::Point_3(b.x, b.y, b.z),
+                                                       K::Point_3(c.x, c.y, c.z), K::Point_3(d.x, d.y, d.z));
+    const Sign expected = theirs == CGAL::POSITIVE ? Sign::Positive
+                          : theirs == CGAL::NEGATIVE ? Sign::Negative
+                                                      : Sign::Zero;
+    ASSERT_EQ(ours, expected) << k;
+    zeros += expected == Sign::Zero;
+  }
+  // Half are exact zeros; of the rest, the rounding of d leaves some within
+  // the filter's bound.
+  EXPECT_GE(predicate_stats().filter_failures - failures_before, 10000u);
+  EXPECT_GE(zeros, 9000);
 }
 
 // An apex at infinity is the limit of far finite apexes: upstream along the

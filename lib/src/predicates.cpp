@@ -1,8 +1,9 @@
 // The predicates on double points. A static floating-point filter (Shewchuk's
 // error bounds for orient2d/orient3d, "Adaptive Precision Floating-Point
 // Arithmetic and Fast Robust Geometric Predicates", 1997) answers the easy cases
-// inline; whatever it cannot certify goes to CGAL's Epick predicate, which is
-// exact. The filter failures are counted: they mark the degenerate and
+// inline; whatever it cannot certify is decided exactly: by integer or
+// expansion arithmetic when the differences of the points are exact doubles
+// (the usual case: nearby points), else by CGAL's exact predicate. The filter failures are counted: they mark the degenerate and
 // near-degenerate configurations of a scene. Under the Double kernel (see
 // kernel.h) the rounded determinant's sign is taken as it is.
 #include "frustra/predicates.h"
@@ -71,7 +72,7 @@ std::optional<Sign> certified_sign(double det, double permanent) {
 // determinant are exact doubles that are all multiples of 2^(e - 40), 2^e
 // bounding the largest, they are integers below 2^40 in that unit and the
 // determinant is computed exactly in 128-bit integers (each term is below
-// 2^121). Otherwise (nullopt) CGAL's exact arithmetic decides.
+// 2^121). Otherwise (nullopt) the exact sum below decides.
 std::optional<Sign> grid_det3_sign(const double (&m)[9]) {
   double largest = 0.0;
   for (double x : m) largest = std::max(largest, std::abs(x));
@@ -91,21 +92,118 @@ std::optional<Sign> grid_det3_sign(const double (&m)[9]) {
   return det > 0 ? Sign::Positive : det < 0 ? Sign::Negative : Sign::Zero;
 }
 
-// d = a - b, and whether it is exact (Knuth's TwoSum: its rounding error is zero).
-bool exact_difference(double a, double b, double& d) {
-  d = a - b;
-  const double bv = d - a;
-  return (a - (d - bv)) + (-b - bv) == 0.0;
+// Shewchuk's error-free transformations: x + y = a + b and x + y = a * b
+// exactly, x the rounded result (Dekker's product by Veltkamp's split: the
+// build does not assume a fused multiply-add).
+void two_sum(double a, double b, double& x, double& y) {
+  x = a + b;
+  const double bv = x - a, av = x - bv;
+  y = (a - av) + (b - bv);
+}
+void split(double a, double& hi, double& lo) {
+  const double c = 134217729.0 * a;  // 2^27 + 1
+  hi = c - (c - a);
+  lo = a - hi;
+}
+void two_product(double a, double b, double& x, double& y) {
+  x = a * b;
+  double ahi, alo, bhi, blo;
+  split(a, ahi, alo);
+  split(b, bhi, blo);
+  y = alo * blo - (((x - ahi * bhi) - alo * bhi) - ahi * blo);
 }
 
-// The exact sign of det(rows p - o, q - o, r - o) by the fast path, if it applies.
-std::optional<Sign> grid_orient_sign(const Vec3& p, const Vec3& q, const Vec3& r, const Vec3& o) {
-  double m[9];
+// An exact sum of doubles: a fixed-point accumulator over the whole double
+// range, in 32-bit limbs held in 64-bit integers (room for 2^31 additions
+// before the carries are settled). Each double lands on the limbs its 53-bit
+// mantissa covers, so nothing is ever rounded.
+class ExactSum {
+ public:
+  void add(double x) {
+    if (x == 0.0) return;
+    const std::uint64_t bits = std::bit_cast<std::uint64_t>(x);
+    const int biased = int(bits >> 52 & 0x7ff);
+    std::int64_t mantissa = std::int64_t(bits & ((std::uint64_t(1) << 52) - 1));
+    if (biased != 0) mantissa |= std::int64_t(1) << 52;
+    // x = mantissa * 2^(biased - 1075) (subnormals: biased 0 stands for 1).
+    const int shift = std::max(biased, 1) - 1075 + kBias;  // the mantissa's lowest bit, from bit 0
+    const int limb = shift / 32, offset = shift % 32;
+    // The mantissa shifted into place spans at most 85 bits: three limbs.
+    const unsigned __int128 placed = static_cast<unsigned __int128>(mantissa) << offset;
+    const std::int64_t sign = bits >> 63 ? -1 : 1;
+    limbs_[limb] += sign * std::int64_t(std::uint64_t(placed) & 0xffffffffu);
+    limbs_[limb + 1] += sign * std::int64_t(std::uint64_t(placed >> 32) & 0xffffffffu);
+    limbs_[limb + 2] += sign * std::int64_t(std::uint64_t(placed >> 64));
+  }
+  Sign sign() {
+    // Settle the carries upwards: every limb but the top then lies in
+    // [0, 2^32), and the top one holds the sign.
+    for (int i = 0; i + 1 < kLimbs; ++i) {
+      const std::int64_t carry = limbs_[i] >> 32;  // arithmetic: floor
+      limbs_[i] -= carry * (std::int64_t(1) << 32);
+      limbs_[i + 1] += carry;
+    }
+    if (limbs_[kLimbs - 1] != 0) return limbs_[kLimbs - 1] > 0 ? Sign::Positive : Sign::Negative;
+    for (int i = kLimbs - 2; i >= 0; --i)
+      if (limbs_[i] != 0) return Sign::Positive;
+    return Sign::Zero;
+  }
+
+ private:
+  // Bit 0 of the accumulator stands for 2^-1074 (the smallest subnormal);
+  // 2^1024 and a sign's worth of carries fit below the top.
+  static constexpr int kBias = 1074;
+  static constexpr int kLimbs = (1074 + 1024 + 64) / 32 + 3;
+  std::int64_t limbs_[kLimbs] = {};
+};
+
+// The exact sign of det(rows), each entry the exact sum hi + lo of two
+// doubles: its six triple products expanded over the parts into sums of
+// doubles by Dekker's product, which is exact when no partial product
+// underflows or overflows. That holds for entries whose nonzero parts lie
+// within 2^-300 .. 2^250; beyond (nullopt), CGAL decides.
+std::optional<Sign> expansion_det3_sign(const double (&hi)[9], const double (&lo)[9]) {
+  for (int i = 0; i < 9; ++i)
+    for (double x : {hi[i], lo[i]})
+      if (x != 0.0 && !(std::abs(x) >= 0x1p-300 && std::abs(x) <= 0x1p250)) return std::nullopt;
+  // det = m0 m4 m8 - m0 m5 m7 - m1 m3 m8 + m1 m5 m6 + m2 m3 m7 - m2 m4 m6
+  static constexpr int kTerms[6][3] = {{0, 4, 8}, {0, 5, 7}, {1, 3, 8}, {1, 5, 6}, {2, 3, 7}, {2, 4, 6}};
+  static constexpr bool kNegative[6] = {false, true, true, false, false, true};
+  ExactSum sum;
+  for (int t = 0; t < 6; ++t) {
+    const int i = kTerms[t][0], j = kTerms[t][1], k = kTerms[t][2];
+    for (double x : {hi[i], lo[i]})
+      for (double y : {hi[j], lo[j]}) {
+        if (x == 0.0 || y == 0.0) continue;
+        double p1, p0;
+        two_product(x, y, p1, p0);
+        for (double z : {hi[k], lo[k]}) {
+          if (z == 0.0) continue;
+          double q[4];
+          two_product(p1, z, q[0], q[1]);
+          two_product(p0, z, q[2], q[3]);
+          for (double v : q) sum.add(kNegative[t] ? -v : v);
+        }
+      }
+  }
+  return sum.sign();
+}
+
+// The exact sign of det(rows p - o, q - o, r - o): the differences are exact
+// as two doubles each (TwoSum); when they are exact as one (nearby points,
+// Sterbenz) the grid may decide first. Nullopt out of the exact sum's range.
+std::optional<Sign> exact_orient_sign(const Vec3& p, const Vec3& q, const Vec3& r, const Vec3& o) {
+  double hi[9], lo[9];
+  bool single = true;
   const Vec3* rows[3] = {&p, &q, &r};
   for (int i = 0; i < 3; ++i)
-    for (int k = 0; k < 3; ++k)
-      if (!exact_difference((*rows[i])[k], o[k], m[3 * i + k])) return std::nullopt;
-  return grid_det3_sign(m);
+    for (int k = 0; k < 3; ++k) {
+      two_sum((*rows[i])[k], -o[k], hi[3 * i + k], lo[3 * i + k]);
+      single &= lo[3 * i + k] == 0.0;
+    }
+  if (single)
+    if (const auto s = grid_det3_sign(hi)) return s;
+  return expansion_det3_sign(hi, lo);
 }
 
 PredicateStats& predicate_stats() { return state.stats; }
@@ -134,7 +232,7 @@ Sign orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   ++st.stats.filter_failures;
   // Most exact zeros are a plane tested at one of its own points.
   if (a == d || b == d || c == d || a == b || b == c || a == c) return counted(st, Sign::Zero);
-  if (const auto s = grid_orient_sign(a, b, c, d)) return counted(st, -*s);
+  if (const auto s = exact_orient_sign(a, b, c, d)) return counted(st, -*s);
   return counted(st, from_cgal(CGAL::orientation(K::Point_3(a.x, a.y, a.z), K::Point_3(b.x, b.y, b.z),
                                              K::Point_3(c.x, c.y, c.z), K::Point_3(d.x, d.y, d.z))));
 }
@@ -171,14 +269,16 @@ Sign orient3d(const Apex& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   ++st.stats.filter_failures;
   if (b == c || b == d || c == d) return counted(st, Sign::Zero);
   {
-    double m[9] = {a.p.x, a.p.y, a.p.z};
-    bool exact = true;
+    double hi[9] = {t.x, t.y, t.z}, lo[9] = {};
+    bool single = true;
     for (int k = 0; k < 3; ++k) {
-      exact = exact && exact_difference(c[k], b[k], m[3 + k]);
-      exact = exact && exact_difference(d[k], b[k], m[6 + k]);
+      two_sum(c[k], -b[k], hi[3 + k], lo[3 + k]);
+      two_sum(d[k], -b[k], hi[6 + k], lo[6 + k]);
+      single &= lo[3 + k] == 0.0 && lo[6 + k] == 0.0;
     }
-    if (exact)
-      if (const auto s = grid_det3_sign(m)) return counted(st, *s);
+    if (single)
+      if (const auto s = grid_det3_sign(hi)) return counted(st, *s);
+    if (const auto s = expansion_det3_sign(hi, lo)) return counted(st, *s);
   }
   return counted(st, from_cgal(CGAL::sign(det_at_infinity<CGAL::Mpzf>(a.p, b, c, d))));
 }
