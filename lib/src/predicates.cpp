@@ -134,17 +134,21 @@ class ExactSum {
     limbs_[limb] += sign * std::int64_t(std::uint64_t(placed) & 0xffffffffu);
     limbs_[limb + 1] += sign * std::int64_t(std::uint64_t(placed >> 32) & 0xffffffffu);
     limbs_[limb + 2] += sign * std::int64_t(std::uint64_t(placed >> 64));
+    low_ = std::min(low_, limb);
+    high_ = std::max(high_, limb + 2);
   }
   Sign sign() {
-    // Settle the carries upwards: every limb but the top then lies in
-    // [0, 2^32), and the top one holds the sign.
-    for (int i = 0; i + 1 < kLimbs; ++i) {
-      const std::int64_t carry = limbs_[i] >> 32;  // arithmetic: floor
+    if (low_ > high_) return Sign::Zero;
+    // Settle the carries upwards over the limbs touched: each then lies in
+    // [0, 2^32), and what is carried out of the highest is the sum's sign.
+    std::int64_t carry = 0;
+    for (int i = low_; i <= high_; ++i) {
+      limbs_[i] += carry;
+      carry = limbs_[i] >> 32;  // arithmetic: floor
       limbs_[i] -= carry * (std::int64_t(1) << 32);
-      limbs_[i + 1] += carry;
     }
-    if (limbs_[kLimbs - 1] != 0) return limbs_[kLimbs - 1] > 0 ? Sign::Positive : Sign::Negative;
-    for (int i = kLimbs - 2; i >= 0; --i)
+    if (carry != 0) return carry > 0 ? Sign::Positive : Sign::Negative;
+    for (int i = high_; i >= low_; --i)
       if (limbs_[i] != 0) return Sign::Positive;
     return Sign::Zero;
   }
@@ -155,6 +159,7 @@ class ExactSum {
   static constexpr int kBias = 1074;
   static constexpr int kLimbs = (1074 + 1024 + 64) / 32 + 3;
   std::int64_t limbs_[kLimbs] = {};
+  int low_ = kLimbs, high_ = -1;
 };
 
 // The exact sign of det(rows), each entry the exact sum hi + lo of two
