@@ -247,6 +247,39 @@ TEST(Splitter, CoincidentTrianglesAreLitOnce) {
 // they must still be judged coplanar (their depth order comes from the input
 // triangles), so the beam's light lands on one copy and the partition holds.
 // Found by the prism showcase scene, where such a beam lost half its flux.
+// Fragment::whole: a triangle nothing in front of touches is whole (its part
+// in the beam is all of its fragment); one partly behind another is not, nor
+// is one the near plane cut.
+TEST(Splitter, WholeFragmentsAreTheUnhiddenOnes) {
+  std::vector<Triangle> tris;
+  tris.push_back({{{-3, -2, -3}, {3, -2, -3}, {0, -2, 4}}});      // 0: floor, partly in 1's shadow
+  tris.push_back({{{-0.1, -1, -0.1}, {0.1, -1, -0.1}, {0, -1, 0.1}}});  // 1: small plate above it
+  tris.push_back({{{2, -1.5, 2}, {3, -1.5, 2}, {2, -1.5, 3}}});    // 2: off to the side, outside the beam
+  Beam beam;
+  beam.apex = Apex(Vec3(0, 1, 0));
+  beam.corners = {{-0.5, 0, -0.5}, {0.5, 0, -0.5}, {0.0, 0, 0.6}};
+  if (orient3d(beam.apex, beam.corners[0], beam.corners[1], beam.corners[2]) == Sign::Negative)
+    std::swap(beam.corners[1], beam.corners[2]);
+  const SplitResult r = split_beam(tris, all_indices(tris.size()), beam);
+  bool seen[3] = {false, false, false};
+  for (const Fragment& f : r.fragments) {
+    seen[f.triangle] = true;
+    EXPECT_EQ(f.whole, f.triangle == 1) << f.triangle;
+  }
+  EXPECT_TRUE(seen[0] && seen[1] && !seen[2]);
+  // Without the plate the floor is whole; cut by a near plane it is not.
+  const std::vector<Triangle> floor_only{tris[0]};
+  const SplitResult alone = split_beam(floor_only, all_indices(1), beam);
+  ASSERT_EQ(alone.fragments.size(), 1u);
+  EXPECT_TRUE(alone.fragments[0].whole);
+  PointPlane near{Vec3(0, -2.5, 0), Vec3(1, -1.5, 0), Vec3(0, -2.5, 1)};
+  if (near.side(beam.apex) == Sign::Positive) near = near.flipped();
+  beam.near = near;
+  const SplitResult cut = split_beam(floor_only, all_indices(1), beam);
+  ASSERT_FALSE(cut.fragments.empty());
+  for (const Fragment& f : cut.fragments) EXPECT_FALSE(f.whole);
+}
+
 TEST(Splitter, CoincidentCopiesCutByTheNearPlane) {
   std::vector<Triangle> tris;
   const Vec3 a(-3, -1, -2), b(3, -1.2, -1.9), c(0.2, -0.8, 3);  // a tilted plate below
