@@ -82,6 +82,11 @@ TEST(Predicates, ExactStageAgreesWithCgal) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::uniform_int_distribution<int> scale(-30, 30);
   const std::uint64_t failures_before = predicate_stats().filter_failures;
+  auto cgal = [](const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+    const CGAL::Orientation o = CGAL::orientation(K::Point_3(a.x, a.y, a.z), K::Point_3(b.x, b.y, b.z),
+                                                  K::Point_3(c.x, c.y, c.z), K::Point_3(d.x, d.y, d.z));
+    return o == CGAL::POSITIVE ? Sign::Positive : o == CGAL::NEGATIVE ? Sign::Negative : Sign::Zero;
+  };
   int zeros = 0;
   for (int k = 0; k < 20000; ++k) {
     const double unit = std::ldexp(1.0, scale(rng));
@@ -92,31 +97,21 @@ TEST(Predicates, ExactStageAgreesWithCgal) {
     const Vec3 b = a + e1 * (unit * 1e-3), c = a + e2 * (unit * 1e-3);
     Vec3 d = a + (b - a) * s + (c - a) * t;
     if (k % 4 == 0) d = b + (b - a);  // exactly collinear with a and b: coplanar
-    Vec3 p = a;
     if (k % 4 >= 2) {
       // A far point (a beam's apex seen from a fragment): its differences to
       // the others are not exact doubles. On a grid of 2^-20 the near ones
       // make d = c + (c - b) exact, so k % 4 == 2 is exactly coplanar.
-      p = a * 1e6 + Vec3(u(rng), u(rng), u(rng));
+      const Vec3 p = a * 1e6 + Vec3(u(rng), u(rng), u(rng));
       auto grid = [&](const Vec3& v) { return glm::round(v * 0x1p20) * 0x1p-20; };
       const Vec3 bg = grid(b), cg = grid(c);
       d = k % 4 == 2 ? cg + (cg - bg) : d;
-      const Sign ours = orient3d(p, bg, cg, d);
-      const CGAL::Orientation theirs = CGAL::orientation(K::Point_3(p.x, p.y, p.z), K::Point_3(bg.x, bg.y, bg.z),
-                                                         K::Point_3(cg.x, cg.y, cg.z), K::Point_3(d.x, d.y, d.z));
-      ASSERT_EQ(ours, theirs == CGAL::POSITIVE ? Sign::Positive : theirs == CGAL::NEGATIVE ? Sign::Negative
-                                                                                          : Sign::Zero)
-          << k;
-      zeros += theirs == CGAL::ZERO;
+      const Sign expected = cgal(p, bg, cg, d);
+      ASSERT_EQ(orient3d(p, bg, cg, d), expected) << k;
+      zeros += expected == Sign::Zero;
       continue;
     }
-    const Sign ours = orient3d(a, b, c, d);
-    const CGAL::Orientation theirs = CGAL::orientation(K::Point_3(a.x, a.y, a.z), K::Point_3(b.x, b.y, b.z),
-                                                       K::Point_3(c.x, c.y, c.z), K::Point_3(d.x, d.y, d.z));
-    const Sign expected = theirs == CGAL::POSITIVE ? Sign::Positive
-                          : theirs == CGAL::NEGATIVE ? Sign::Negative
-                                                      : Sign::Zero;
-    ASSERT_EQ(ours, expected) << k;
+    const Sign expected = cgal(a, b, c, d);
+    ASSERT_EQ(orient3d(a, b, c, d), expected) << k;
     zeros += expected == Sign::Zero;
   }
   // Half are exact zeros; of the rest, the rounding of d leaves some within

@@ -59,14 +59,15 @@ struct BeamResult {
 // at the same midpoint, so their children still share sides bit for bit.
 std::vector<Beam> subdivide(const Beam& beam) {
   std::vector<Beam> children;
-  const double whole = beam_measure(beam.base(), beam.apex);
-  for (ConvexPolygon& piece : subdivide(beam.base())) {
+  const ConvexPolygon section = beam.base();
+  const double whole = beam_measure(section, beam.apex);
+  for (ConvexPolygon& piece : subdivide(section)) {
     Beam c = beam;
     c.id = beam.id + ".q" + std::to_string(children.size());
     c.corners = std::move(piece.v);
     if (!beam.rays.empty()) {
       c.rays.clear();
-      for (const Vec3& q : c.corners) c.rays.push_back(interpolate_ray(beam.base(), beam.rays, q));
+      for (const Vec3& q : c.corners) c.rays.push_back(interpolate_ray(section, beam.rays, q));
     }
     c.subdivision = beam.subdivision + 1;
     if (whole > 0.0) c.share = beam.share * beam_measure(c.base(), c.apex) / whole;
@@ -587,9 +588,10 @@ class LightPass {
     }
     split_parts = parts;
     for (Fragment& frag : split.fragments) {
-      split_parts += measure(beam, frag.polygon);
+      double m = measure(beam, frag.polygon);
+      split_parts += m;
       landings.push_back(land(beam, frag));
-      const double m = measure(beam, frag.polygon) * landings.back().density;
+      if (landings.back().recut) m = measure(beam, frag.polygon) * landings.back().density;
       fragment_flux.push_back(beam.intensity * m);
       parts += m;
     }
