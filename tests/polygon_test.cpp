@@ -1,8 +1,10 @@
 #include "frustra/polygon.h"
 
+#include <CGAL/Gmpq.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 
 namespace frustra {
@@ -60,6 +62,80 @@ TEST(Polygon, CrossingsAreCanonical) {
   for (const Vec3& p : l.v)
     for (const Vec3& q : r.v) shared += p == q;
   EXPECT_GE(shared, 1);
+}
+
+// The exact crossing of segment (p, q) with the plane, rounded: in rationals.
+Vec3 rational_crossing(const Vec3& p, const Vec3& q, const PointPlane& plane) {
+  using Q = CGAL::Gmpq;
+  auto row = [](const Vec3& x, const Vec3& o) { return std::array<Q, 3>{Q(x.x) - Q(o.x), Q(x.y) - Q(o.y), Q(x.z) - Q(o.z)}; };
+  const std::array<Q, 3> u = plane.a.at_infinity ? std::array<Q, 3>{Q(plane.a.p.x), Q(plane.a.p.y), Q(plane.a.p.z)}
+                                                 : row(plane.b, plane.a.p);
+  const std::array<Q, 3> v = row(plane.c, plane.b);
+  const std::array<Q, 3> n{u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+  auto distance = [&](const Vec3& x) {
+    const auto w = row(x, plane.b);
+    return n[0] * w[0] + n[1] * w[1] + n[2] * w[2];
+  };
+  const Q dp = distance(p), t = dp / (dp - distance(q));
+  Vec3 x;
+  for (int k = 0; k < 3; ++k) x[k] = CGAL::to_double(Q(p[k]) + (Q(q[k]) - Q(p[k])) * t);
+  return x;
+}
+
+// Crossings are accurate however nearly the segment lies in the plane: edges
+// within rounding of the plane (a polygon cut before by the same plane, or
+// its neighbour's), long segments nearly parallel to it, far and infinite
+// apexes. Each constructed vertex is within a few ulps of the exact crossing
+// of its edge (or, when doubles may certify it, 2e-12 of the edge's length).
+// The distances to the plane span the double path, the double-word one and
+// the exact sum.
+TEST(Polygon, CrossingsOfEdgesNearlyInThePlaneAreAccurate) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0), exponent(-19.0, -6.0);
+  int checked = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const double scale = std::pow(10.0, std::floor(3.0 * (unit(rng) + 1.0)));  // 1 .. 1e5
+    const Vec3 b(unit(rng), unit(rng), unit(rng)), c = b + Vec3(unit(rng), unit(rng), unit(rng)) * 0.3;
+    const Apex a = k % 4 == 0 ? Apex::infinite(glm::normalize(Vec3(unit(rng), unit(rng), unit(rng))))
+                              : Apex(b + Vec3(unit(rng), unit(rng), unit(rng)) * scale);
+    const PointPlane plane{a, b, c};
+    const Vec3 along = c - b, across = a.ray_to(b);
+    const Vec3 n = glm::normalize(glm::cross(across, along));
+    // Two points of the plane (rounded), pushed off it by tiny opposite amounts.
+    const Vec3 m = b + along * unit(rng) + glm::normalize(across) * unit(rng);
+    const Vec3 d = glm::normalize(along * unit(rng) + across * unit(rng)) * std::abs(unit(rng)) * 2.0;
+    const double off = std::pow(10.0, exponent(rng));
+    const Vec3 p = m + d + n * off * unit(rng), q = m - d + n * off * unit(rng);
+    const Vec3 r = m + n * 1.0;
+    const ConvexPolygon tri{{p, q, r}};
+    const Sign sp = plane.side(p), sq = plane.side(q);
+    if (sp == Sign::Zero || sq == Sign::Zero || sp == sq) continue;
+    ConvexPolygon pos, neg;
+    split(tri, plane, &pos, &neg);
+    std::vector<std::pair<Vec3, double>> crossings;  // the exact crossings of the edges cut, and their lengths
+    for (int i = 0; i < 3; ++i) {
+      const Vec3 &u = tri.v[i], &w = tri.v[(i + 1) % 3];
+      const Sign su = plane.side(u), sw = plane.side(w);
+      if (su != Sign::Zero && sw != Sign::Zero && su != sw)
+        crossings.push_back({rational_crossing(u, w, plane), glm::length(w - u)});
+    }
+    for (const ConvexPolygon* half : {&pos, &neg})
+      for (const Vec3& x : half->v) {
+        if (x == p || x == q || x == r) continue;
+        double best = INFINITY, allowed = 0.0;
+        for (const auto& [exact, length] : crossings) {
+          const Vec3 e = glm::abs(x - exact);
+          const double err = std::max({e.x, e.y, e.z});
+          const double coordinate = std::max({std::abs(exact.x), std::abs(exact.y), std::abs(exact.z), 1e-300});
+          // Ends this near the plane are beyond what doubles certify.
+          const double doubles = off < 1e-13 ? 0.0 : 2e-12 * length;
+          if (err < best) best = err, allowed = 8.0 * 0x1p-52 * (coordinate + length) + doubles;
+        }
+        ASSERT_LE(best, allowed) << "case " << k << ", off " << off;
+        ++checked;
+      }
+  }
+  EXPECT_GT(checked, 10000);
 }
 
 TEST(Polygon, VerticesOnThePlaneGoToBothSides) {

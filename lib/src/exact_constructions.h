@@ -8,10 +8,11 @@
 namespace frustra {
 
 // The point where segment (p, q) crosses `plane` (p and q strictly on opposite
-// sides), from the exact signed distances of p and q: within a few ulps of the
-// true crossing however nearly parallel the segment is to the plane. (A
-// segment parallel to the plane, which the caller's exact decisions exclude,
-// gives p.)
-Vec3 exact_crossing(const Vec3& p, const Vec3& q, const PointPlane& plane);
+// sides), from signed distances of p and q good to a fraction of an ulp of
+// their difference: within a few ulps of the true crossing however nearly
+// parallel the segment is to the plane. The same bits for either order of p
+// and q and for the plane flipped. (A segment parallel to the plane, which the
+// caller's exact decisions exclude, gives p.)
+Vec3 exact_crossing(Vec3 p, Vec3 q, const PointPlane& plane);
 
 }  // namespace frustra

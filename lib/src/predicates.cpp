@@ -13,6 +13,9 @@
 
 #include "frustra/kernel.h"
 
+#include "double_word.h"
+#include "exact_sum.h"
+
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Mpzf.h>
 
@@ -23,6 +26,8 @@
 
 namespace frustra {
 namespace {
+
+using double_word::two_sum;
 
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 
@@ -95,161 +100,25 @@ std::optional<Sign> grid_det3_sign(const double (&m)[9]) {
   return det > 0 ? Sign::Positive : det < 0 ? Sign::Negative : Sign::Zero;
 }
 
-// Shewchuk's error-free transformations: x + y = a + b and x + y = a * b
-// exactly, x the rounded result (Dekker's product by Veltkamp's split: the
-// build does not assume a fused multiply-add).
-void two_sum(double a, double b, double& x, double& y) {
-  x = a + b;
-  const double bv = x - a, av = x - bv;
-  y = (a - av) + (b - bv);
-}
-void split(double a, double& hi, double& lo) {
-  const double c = 134217729.0 * a;  // 2^27 + 1
-  hi = c - (c - a);
-  lo = a - hi;
-}
-void two_product(double a, double b, double& x, double& y) {
-  x = a * b;
-  double ahi, alo, bhi, blo;
-  split(a, ahi, alo);
-  split(b, bhi, blo);
-  y = alo * blo - (((x - ahi * bhi) - alo * bhi) - ahi * blo);
-}
-
-// Double-word arithmetic (Joldes, Muller and Popescu, "Tight and rigorous
-// error bounds for basic building blocks of double-word arithmetic", ACM TOMS
-// 2017): a value is hi + lo, |lo| <= ulp(hi) / 2. Their Algorithm 6 adds two
-// with relative error below 3u^2 + 13u^3, Algorithm 10 multiplies two (no
-// fused multiply-add; CRlibm's Mul22) with relative error below 7u^2 by their
-// proof, 16u^2 by CRlibm's, the one used here; u = 2^-53.
-struct DoubleWord {
-  double hi = 0.0, lo = 0.0;
-};
-DoubleWord fast_two_sum(double a, double b) {  // |a| >= |b|
-  const double s = a + b;
-  return {s, b - (s - a)};
-}
-DoubleWord operator+(DoubleWord x, DoubleWord y) {
-  double sh, sl, th, tl;
-  two_sum(x.hi, y.hi, sh, sl);
-  two_sum(x.lo, y.lo, th, tl);
-  const DoubleWord v = fast_two_sum(sh, sl + th);
-  return fast_two_sum(v.hi, tl + v.lo);
-}
-DoubleWord operator*(DoubleWord x, DoubleWord y) {
-  double ch, cl1;
-  two_product(x.hi, y.hi, ch, cl1);
-  return fast_two_sum(ch, cl1 + (x.hi * y.lo + x.lo * y.hi));
-}
-
 // The exact stage's middle step, for the filter's failures that are not zero
 // (most of them, once the zeros on shared vertices are taken out): det(rows)
-// in double-word arithmetic, each entry hi + lo exact. Each of the six triple
-// products is off by at most 32.01u^2 of its size, the five sums add at most
-// 15.01u^2 of the sum of the sizes, so the error is below 48u^2 times the
-// permanent P (the sum of the products' sizes); certified beyond 64u^2 P
-// (margin for P rounded in doubles). Nullopt when not certain: the exact sum
-// decides. Entries within 2^-300 .. 2^250 (the caller's check), and P above
-// 2^-800 so that what underflows is far below the bound.
+// in double-word arithmetic with its error bound (double_word.h). Nullopt
+// when not certain: the exact sum decides.
 std::optional<Sign> double_word_det3_sign(const double (&hi)[9], const double (&lo)[9]) {
-  static constexpr int kTerms[6][3] = {{0, 4, 8}, {0, 5, 7}, {1, 3, 8}, {1, 5, 6}, {2, 3, 7}, {2, 4, 6}};
-  static constexpr bool kNegative[6] = {false, true, true, false, false, true};
-  DoubleWord det;
-  double permanent = 0.0;
-  for (int t = 0; t < 6; ++t) {
-    const int i = kTerms[t][0], j = kTerms[t][1], k = kTerms[t][2];
-    DoubleWord p = DoubleWord{hi[i], lo[i]} * DoubleWord{hi[j], lo[j]} * DoubleWord{hi[k], lo[k]};
-    if (kNegative[t]) p = {-p.hi, -p.lo};
-    det = det + p;
-    permanent += std::abs(hi[i]) * std::abs(hi[j]) * std::abs(hi[k]);
-  }
-  if (!(permanent > 0x1p-800)) return std::nullopt;
-  const double bound = 0x1p-100 * permanent;  // 64 u^2 P
-  if (det.hi > bound) return Sign::Positive;
-  if (-det.hi > bound) return Sign::Negative;
+  const double_word::Det3 d = double_word::det3(hi, lo);
+  if (!d.valid()) return std::nullopt;
+  if (d.value.hi > d.error_bound()) return Sign::Positive;
+  if (-d.value.hi > d.error_bound()) return Sign::Negative;
   return std::nullopt;
 }
 
-// An exact sum of doubles: a fixed-point accumulator over the whole double
-// range, in 32-bit limbs held in 64-bit integers (room for 2^31 additions
-// before the carries are settled). Each double lands on the limbs its 53-bit
-// mantissa covers, so nothing is ever rounded.
-class ExactSum {
- public:
-  void add(double x) {
-    if (x == 0.0) return;
-    const std::uint64_t bits = std::bit_cast<std::uint64_t>(x);
-    const int biased = int(bits >> 52 & 0x7ff);
-    std::int64_t mantissa = std::int64_t(bits & ((std::uint64_t(1) << 52) - 1));
-    if (biased != 0) mantissa |= std::int64_t(1) << 52;
-    // x = mantissa * 2^(biased - 1075) (subnormals: biased 0 stands for 1).
-    const int shift = std::max(biased, 1) - 1075 + kBias;  // the mantissa's lowest bit, from bit 0
-    const int limb = shift / 32, offset = shift % 32;
-    // The mantissa shifted into place spans at most 85 bits: three limbs.
-    const unsigned __int128 placed = static_cast<unsigned __int128>(mantissa) << offset;
-    const std::int64_t sign = bits >> 63 ? -1 : 1;
-    limbs_[limb] += sign * std::int64_t(std::uint64_t(placed) & 0xffffffffu);
-    limbs_[limb + 1] += sign * std::int64_t(std::uint64_t(placed >> 32) & 0xffffffffu);
-    limbs_[limb + 2] += sign * std::int64_t(std::uint64_t(placed >> 64));
-    low_ = std::min(low_, limb);
-    high_ = std::max(high_, limb + 2);
-  }
-  Sign sign() {
-    if (low_ > high_) return Sign::Zero;
-    // Settle the carries upwards over the limbs touched: each then lies in
-    // [0, 2^32), and what is carried out of the highest is the sum's sign.
-    std::int64_t carry = 0;
-    for (int i = low_; i <= high_; ++i) {
-      limbs_[i] += carry;
-      carry = limbs_[i] >> 32;  // arithmetic: floor
-      limbs_[i] -= carry * (std::int64_t(1) << 32);
-    }
-    if (carry != 0) return carry > 0 ? Sign::Positive : Sign::Negative;
-    for (int i = high_; i >= low_; --i)
-      if (limbs_[i] != 0) return Sign::Positive;
-    return Sign::Zero;
-  }
-
- private:
-  // Bit 0 of the accumulator stands for 2^-1074 (the smallest subnormal);
-  // 2^1024 and a sign's worth of carries fit below the top.
-  static constexpr int kBias = 1074;
-  static constexpr int kLimbs = (1074 + 1024 + 64) / 32 + 3;
-  std::int64_t limbs_[kLimbs] = {};
-  int low_ = kLimbs, high_ = -1;
-};
-
 // The exact sign of det(rows), each entry the exact sum hi + lo of two
-// doubles: its six triple products expanded over the parts into sums of
-// doubles by Dekker's product, which is exact when no partial product
-// underflows or overflows. That holds for entries whose nonzero parts lie
-// within 2^-300 .. 2^250; beyond (nullopt), CGAL decides.
+// doubles: the double-word step, then the exact sum (exact_sum.h). Entries
+// beyond 2^-300 .. 2^250 (nullopt): CGAL decides.
 std::optional<Sign> expansion_det3_sign(const double (&hi)[9], const double (&lo)[9]) {
-  for (int i = 0; i < 9; ++i)
-    for (double x : {hi[i], lo[i]})
-      if (x != 0.0 && !(std::abs(x) >= 0x1p-300 && std::abs(x) <= 0x1p250)) return std::nullopt;
+  if (!double_word::in_det3_range(hi, lo)) return std::nullopt;
   if (const auto s = double_word_det3_sign(hi, lo)) return s;
-  // det = m0 m4 m8 - m0 m5 m7 - m1 m3 m8 + m1 m5 m6 + m2 m3 m7 - m2 m4 m6
-  static constexpr int kTerms[6][3] = {{0, 4, 8}, {0, 5, 7}, {1, 3, 8}, {1, 5, 6}, {2, 3, 7}, {2, 4, 6}};
-  static constexpr bool kNegative[6] = {false, true, true, false, false, true};
-  ExactSum sum;
-  for (int t = 0; t < 6; ++t) {
-    const int i = kTerms[t][0], j = kTerms[t][1], k = kTerms[t][2];
-    for (double x : {hi[i], lo[i]})
-      for (double y : {hi[j], lo[j]}) {
-        if (x == 0.0 || y == 0.0) continue;
-        double p1, p0;
-        two_product(x, y, p1, p0);
-        for (double z : {hi[k], lo[k]}) {
-          if (z == 0.0) continue;
-          double q[4];
-          two_product(p1, z, q[0], q[1]);
-          two_product(p0, z, q[2], q[3]);
-          for (double v : q) sum.add(kNegative[t] ? -v : v);
-        }
-      }
-  }
-  return sum.sign();
+  return exact_det3(hi, lo).sign();
 }
 
 // The exact sign of det(rows p - o, q - o, r - o): the differences are exact
