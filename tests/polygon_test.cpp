@@ -82,17 +82,47 @@ Vec3 rational_crossing(const Vec3& p, const Vec3& q, const PointPlane& plane) {
   return x;
 }
 
-// Crossings are accurate however nearly the segment lies in the plane: edges
+// Each constructed vertex of `tri` split by `plane` against the exact
+// crossing of its edge: within `ulps` ulps (of its coordinates and of the
+// edge's length) plus `fraction` of the edge's length. Returns how many.
+int check_crossings(const ConvexPolygon& tri, const PointPlane& plane, double ulps, double fraction) {
+  ConvexPolygon pos, neg;
+  split(tri, plane, &pos, &neg);
+  std::vector<std::pair<Vec3, double>> crossings;  // the exact crossings of the edges cut, and their lengths
+  for (int i = 0; i < 3; ++i) {
+    const Vec3 &u = tri.v[i], &w = tri.v[(i + 1) % 3];
+    const Sign su = plane.side(u), sw = plane.side(w);
+    if (su != Sign::Zero && sw != Sign::Zero && su != sw)
+      crossings.push_back({rational_crossing(u, w, plane), glm::length(w - u)});
+  }
+  int checked = 0;
+  for (const ConvexPolygon* half : {&pos, &neg})
+    for (const Vec3& x : half->v) {
+      if (std::find(tri.v.begin(), tri.v.end(), x) != tri.v.end()) continue;
+      double best = INFINITY, allowed = 0.0;
+      for (const auto& [exact, length] : crossings) {
+        const Vec3 e = glm::abs(x - exact);
+        const double err = std::max({e.x, e.y, e.z});
+        const double coordinate = std::max({std::abs(exact.x), std::abs(exact.y), std::abs(exact.z)});
+        if (err < best) best = err, allowed = ulps * 0x1p-52 * (coordinate + length) + fraction * length;
+      }
+      EXPECT_LE(best, allowed) << "vertex " << x.x << " " << x.y << " " << x.z;
+      ++checked;
+    }
+  return checked;
+}
+
+// Crossings are accurate however nearly the segment lies in the plane. Edges
 // within rounding of the plane (a polygon cut before by the same plane, or
 // its neighbour's), long segments nearly parallel to it, far and infinite
-// apexes. Each constructed vertex is within a few ulps of the exact crossing
-// of its edge (or, when doubles may certify it, 2e-12 of the edge's length).
-// The distances to the plane span the double path, the double-word one and
-// the exact sum.
+// apexes: within the constructions' accuracy (1e-12 of the edge) of the exact
+// crossing, whether doubles or double words show it. Ends nudged off a
+// plane by less than 1e-22, beyond what double words show: the exact
+// distances, rounded, within a few ulps.
 TEST(Polygon, CrossingsOfEdgesNearlyInThePlaneAreAccurate) {
   std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> unit(-1.0, 1.0), exponent(-19.0, -6.0);
-  int checked = 0;
+  std::uniform_real_distribution<double> unit(-1.0, 1.0), exponent(-19.0, -6.0), tiny(-40.0, -22.0);
+  int checked = 0, nudged = 0;
   for (int k = 0; k < 20000; ++k) {
     const double scale = std::pow(10.0, std::floor(3.0 * (unit(rng) + 1.0)));  // 1 .. 1e5
     const Vec3 b(unit(rng), unit(rng), unit(rng)), c = b + Vec3(unit(rng), unit(rng), unit(rng)) * 0.3;
@@ -106,36 +136,30 @@ TEST(Polygon, CrossingsOfEdgesNearlyInThePlaneAreAccurate) {
     const Vec3 d = glm::normalize(along * unit(rng) + across * unit(rng)) * std::abs(unit(rng)) * 2.0;
     const double off = std::pow(10.0, exponent(rng));
     const Vec3 p = m + d + n * off * unit(rng), q = m - d + n * off * unit(rng);
-    const Vec3 r = m + n * 1.0;
-    const ConvexPolygon tri{{p, q, r}};
     const Sign sp = plane.side(p), sq = plane.side(q);
-    if (sp == Sign::Zero || sq == Sign::Zero || sp == sq) continue;
-    ConvexPolygon pos, neg;
-    split(tri, plane, &pos, &neg);
-    std::vector<std::pair<Vec3, double>> crossings;  // the exact crossings of the edges cut, and their lengths
-    for (int i = 0; i < 3; ++i) {
-      const Vec3 &u = tri.v[i], &w = tri.v[(i + 1) % 3];
-      const Sign su = plane.side(u), sw = plane.side(w);
-      if (su != Sign::Zero && sw != Sign::Zero && su != sw)
-        crossings.push_back({rational_crossing(u, w, plane), glm::length(w - u)});
-    }
-    for (const ConvexPolygon* half : {&pos, &neg})
-      for (const Vec3& x : half->v) {
-        if (x == p || x == q || x == r) continue;
-        double best = INFINITY, allowed = 0.0;
-        for (const auto& [exact, length] : crossings) {
-          const Vec3 e = glm::abs(x - exact);
-          const double err = std::max({e.x, e.y, e.z});
-          const double coordinate = std::max({std::abs(exact.x), std::abs(exact.y), std::abs(exact.z), 1e-300});
-          // Ends this near the plane are beyond what doubles certify.
-          const double doubles = off < 1e-13 ? 0.0 : 2e-12 * length;
-          if (err < best) best = err, allowed = 8.0 * 0x1p-52 * (coordinate + length) + doubles;
-        }
-        ASSERT_LE(best, allowed) << "case " << k << ", off " << off;
-        ++checked;
-      }
+    if (sp != Sign::Zero && sq != Sign::Zero && sp != sq)
+      checked += check_crossings(ConvexPolygon{{p, q, m + n}}, plane, 8.0, 2e-12);
+
+    // The plane x + y = 0 (axes permuted) through a finite or infinite apex:
+    // its points are exact, and the ends are nudged off it.
+    const int axis = k % 3, other = (axis + 1) % 3;
+    auto on_plane = [&](double s, double along_normal) {
+      Vec3 x(unit(rng), unit(rng), unit(rng));
+      x[axis] = s + along_normal;
+      x[other] = -s;
+      return x;
+    };
+    const Vec3 t = on_plane(unit(rng), 0.0);
+    const Apex za = k % 2 ? Apex(t * scale) : Apex::infinite(t);
+    const PointPlane zplane{za, on_plane(unit(rng), 0.0), on_plane(unit(rng), 0.0)};
+    const double nudge = std::pow(10.0, tiny(rng));
+    const Vec3 zp = on_plane(0.0, nudge * (0.5 + std::abs(unit(rng)))), zq = on_plane(0.0, -nudge * (0.5 + std::abs(unit(rng))));
+    const Vec3 zr = on_plane(0.0, 1.0);
+    nudged += check_crossings(ConvexPolygon{{zp, zq, zr}}, zplane, 8.0, 0.0);
+    if (HasFailure()) break;
   }
   EXPECT_GT(checked, 10000);
+  EXPECT_GT(nudged, 10000);
 }
 
 TEST(Polygon, VerticesOnThePlaneGoToBothSides) {

@@ -49,11 +49,12 @@ Vec3 exact_crossing(Vec3 p, Vec3 q, const PointPlane& plane) {
   // The signed distances (times |n|) are the determinants det(b - a, c - b,
   // x - b) (for an apex at infinity det(t, c - b, x - b)), whose entries are
   // exact as double words. In double-word arithmetic they are good to 64u^2
-  // of their permanents; when that is below u |dp - dq| the crossing is as
-  // good as from the exact distances, and much cheaper. Otherwise (both ends
-  // within about 2^-47 of the permanent from the plane: an edge that lies in
-  // it up to rounding) they are summed exactly and rounded. The inputs are put
-  // in a canonical order first, so that the same segment and plane, either way
+  // of their permanents, which settles the common case doubles cannot: an
+  // edge that lies in the plane up to rounding (cut before by the same plane,
+  // or by a neighbour's), whose ends are some 1e-16 of the permanent from it.
+  // Closer than about 1e-18 (ends exactly on a coordinate plane, nudged), the
+  // distances are summed exactly and rounded. The inputs are put in a
+  // canonical order first, so that the same segment and plane, either way
   // round, give the same bits.
   if (lex_less(q, p)) std::swap(p, q);
   const bool swapped = lex_less(plane.c, plane.b);
@@ -77,9 +78,8 @@ Vec3 exact_crossing(Vec3 p, Vec3 q, const PointPlane& plane) {
   }
   if (!in_det3_range(hp, lp) || !in_det3_range(hq, lq)) return mpzf_crossing(p, q, plane.a, b, c);
   const Det3 dp = det3(hp, lp), dq = det3(hq, lq);
-  constexpr double kU = 0x1p-53;  // half an ulp of 1: less than rounding the exact distances costs
   if (dp.valid() && dq.valid() &&
-      dp.error_bound() + dq.error_bound() <= kU * std::abs(dp.value.hi - dq.value.hi))
+      dp.error_bound() + dq.error_bound() <= kCrossingAccuracy * std::abs(dp.value.hi - dq.value.hi))
     return crossing_at(p, q, dp.value.hi, dq.value.hi);
   return crossing_at(p, q, exact_det3(hp, lp).rounded(), exact_det3(hq, lq).rounded());
 }

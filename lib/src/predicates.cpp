@@ -145,6 +145,22 @@ Kernel active_kernel() { return state.kernel; }
 KernelScope::KernelScope(Kernel kernel) : previous_(state.kernel) { state.kernel = kernel; }
 KernelScope::~KernelScope() { state.kernel = previous_; }
 
+namespace {
+
+// What the filter could not certify, decided exactly. Out of line and cold:
+// inlined, its buffers would give every filtered call a large stack frame.
+[[gnu::noinline, gnu::cold]] Sign orient3d_beyond_filter(ThreadState& st, const Vec3& a, const Vec3& b,
+                                                         const Vec3& c, const Vec3& d) {
+  ++st.stats.filter_failures;
+  // Most exact zeros are a plane tested at one of its own points.
+  if (a == d || b == d || c == d || a == b || b == c || a == c) return counted(st, Sign::Zero);
+  if (const auto s = exact_orient_sign(a, b, c, d)) return counted(st, -*s);
+  return counted(st, from_cgal(CGAL::orientation(K::Point_3(a.x, a.y, a.z), K::Point_3(b.x, b.y, b.z),
+                                             K::Point_3(c.x, c.y, c.z), K::Point_3(d.x, d.y, d.z))));
+}
+
+}  // namespace
+
 Sign orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   ThreadState& st = state;
   ++st.stats.calls;
@@ -156,17 +172,12 @@ Sign orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   const double cdxady = cdx * ady, adxcdy = adx * cdy;
   const double adxbdy = adx * bdy, bdxady = bdx * ady;
   const double det = adz * (bdxcdy - cdxbdy) + bdz * (cdxady - adxcdy) + cdz * (adxbdy - bdxady);
+  if (st.kernel == Kernel::Double) return naive_sign(st, -det);
   const double permanent = (std::abs(bdxcdy) + std::abs(cdxbdy)) * std::abs(adz) +
                            (std::abs(cdxady) + std::abs(adxcdy)) * std::abs(bdz) +
                            (std::abs(adxbdy) + std::abs(bdxady)) * std::abs(cdz);
-  if (st.kernel == Kernel::Double) return naive_sign(st, -det);
   if (const auto s = certified_sign(det, permanent)) return -*s;
-  ++st.stats.filter_failures;
-  // Most exact zeros are a plane tested at one of its own points.
-  if (a == d || b == d || c == d || a == b || b == c || a == c) return counted(st, Sign::Zero);
-  if (const auto s = exact_orient_sign(a, b, c, d)) return counted(st, -*s);
-  return counted(st, from_cgal(CGAL::orientation(K::Point_3(a.x, a.y, a.z), K::Point_3(b.x, b.y, b.z),
-                                             K::Point_3(c.x, c.y, c.z), K::Point_3(d.x, d.y, d.z))));
+  return orient3d_beyond_filter(st, a, b, c, d);
 }
 
 namespace {
@@ -177,6 +188,25 @@ NT det_at_infinity(const Vec3& t, const Vec3& b, const Vec3& c, const Vec3& d) {
   const NT ux = NT(c.x) - NT(b.x), uy = NT(c.y) - NT(b.y), uz = NT(c.z) - NT(b.z);
   const NT vx = NT(d.x) - NT(b.x), vy = NT(d.y) - NT(b.y), vz = NT(d.z) - NT(b.z);
   return NT(t.x) * (uy * vz - uz * vy) + NT(t.y) * (uz * vx - ux * vz) + NT(t.z) * (ux * vy - uy * vx);
+}
+
+// What the filter could not certify for an apex at infinity (travelling
+// along t), decided exactly; out of line and cold, as above.
+[[gnu::noinline, gnu::cold]] Sign orient3d_at_infinity_beyond_filter(ThreadState& st, const Vec3& t, const Vec3& b,
+                                                                     const Vec3& c, const Vec3& d) {
+  ++st.stats.filter_failures;
+  if (b == c || b == d || c == d) return counted(st, Sign::Zero);
+  double hi[9] = {t.x, t.y, t.z}, lo[9] = {};
+  bool single = true;
+  for (int k = 0; k < 3; ++k) {
+    two_sum(c[k], -b[k], hi[3 + k], lo[3 + k]);
+    two_sum(d[k], -b[k], hi[6 + k], lo[6 + k]);
+    single &= lo[3 + k] == 0.0 && lo[6 + k] == 0.0;
+  }
+  if (single)
+    if (const auto s = grid_det3_sign(hi)) return counted(st, *s);
+  if (const auto s = expansion_det3_sign(hi, lo)) return counted(st, *s);
+  return counted(st, from_cgal(CGAL::sign(det_at_infinity<CGAL::Mpzf>(t, b, c, d))));
 }
 
 }  // namespace
@@ -198,21 +228,7 @@ Sign orient3d(const Apex& a, const Vec3& b, const Vec3& c, const Vec3& d) {
                             std::abs(t.y) * (std::abs(zx) + std::abs(xz))) +
                            std::abs(t.z) * (std::abs(xy) + std::abs(yx));
   if (const auto s = certified_sign(det, permanent)) return *s;
-  ++st.stats.filter_failures;
-  if (b == c || b == d || c == d) return counted(st, Sign::Zero);
-  {
-    double hi[9] = {t.x, t.y, t.z}, lo[9] = {};
-    bool single = true;
-    for (int k = 0; k < 3; ++k) {
-      two_sum(c[k], -b[k], hi[3 + k], lo[3 + k]);
-      two_sum(d[k], -b[k], hi[6 + k], lo[6 + k]);
-      single &= lo[3 + k] == 0.0 && lo[6 + k] == 0.0;
-    }
-    if (single)
-      if (const auto s = grid_det3_sign(hi)) return counted(st, *s);
-    if (const auto s = expansion_det3_sign(hi, lo)) return counted(st, *s);
-  }
-  return counted(st, from_cgal(CGAL::sign(det_at_infinity<CGAL::Mpzf>(a.p, b, c, d))));
+  return orient3d_at_infinity_beyond_filter(st, a.p, b, c, d);
 }
 
 PreparedOrientation prepare_orientation(const Apex& a, const Vec3& b, const Vec3& c) {

@@ -50,7 +50,7 @@ struct RoundedGeometry {
   //
   // A filtered construction: in doubles when a forward error bound shows the
   // crossing's parameter along the segment accurate to kCrossingAccuracy,
-  // otherwise from exact distances (exact_constructions.h). The double
+  // otherwise in double words or from exact distances (exact_constructions.h). The double
   // path takes the plane's normal as (u - a) x (w - u), with u, w the sorted b,
   // c, and measures distances from u: the same plane as (b - a) x (c - a), but
   // well conditioned when b and c are close and far from a (the side of a thin
@@ -86,9 +86,6 @@ struct RoundedGeometry {
 
  private:
   static constexpr double kEpsilon = 1.1102230246251565e-16;  // half an ulp of 1
-  // How far (as a fraction of the segment) a crossing computed in doubles may
-  // be from the true one before it is computed exactly instead.
-  static constexpr double kCrossingAccuracy = 1e-12;
 };
 
 }  // namespace frustra
