@@ -22,7 +22,7 @@ cmake --build build --target frustra_bench
 mkdir -p out
 json=out/showcase.json
 ./build/bench/frustra_bench --benchmark_filter="Showcase/.*$filter" --benchmark_repetitions="$reps" \
-  --benchmark_report_aggregates_only=true --benchmark_format=json --benchmark_out="$json" \
+  --benchmark_report_aggregates_only=true --benchmark_enable_random_interleaving=true --benchmark_format=json --benchmark_out="$json" \
   --benchmark_out_format=json >/dev/null
 python3 - "$json" <<'PY'
 import json, re, sys

@@ -9,6 +9,7 @@ pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 
 add_library(frustra SHARED
   src/predicates.cpp
+  src/double_word.cpp
   src/exact_constructions.cpp
   src/polygon.cpp
   src/ray_field.cpp
@@ -41,6 +42,10 @@ target_include_directories(frustra PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(frustra PUBLIC cxx_std_20)
 target_compile_options(frustra PRIVATE -Wall -Wextra)
+# The predicates' error-free transformations and error bounds need every
+# operation rounded on its own: no contraction into fused multiply-adds, even
+# when built for a machine that has them (-march=native).
+target_compile_options(frustra PRIVATE -ffp-contract=off)
 # Calls inside the library (the predicates, billions of them) go direct rather
 # than through the PLT: nothing interposes frustra's own symbols.
 target_compile_options(frustra PRIVATE -fno-semantic-interposition)

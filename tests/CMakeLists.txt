@@ -25,7 +25,8 @@ find_package(tinyobjloader CONFIG REQUIRED)
 find_package(CGAL 5.5 REQUIRED)
 target_link_libraries(frustra_tests PRIVATE frustra::frustra GTest::gtest_main nlohmann_json::nlohmann_json
   tinyobjloader::tinyobjloader_double CGAL::CGAL)
-target_include_directories(frustra_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# The library's internal headers too, for unit tests of its arithmetic.
+target_include_directories(frustra_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/lib/src)
 target_compile_options(frustra_tests PRIVATE -Wall -Wextra)
 target_compile_definitions(frustra_tests PRIVATE FRUSTRA_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
   FRUSTRA_RENDER_BIN="$<TARGET_FILE:frustra-render>" FRUSTRA_DEBUG_BIN="$<TARGET_FILE:frustra-debug>"

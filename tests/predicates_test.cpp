@@ -1,5 +1,7 @@
 #include "frustra/predicates.h"
 
+#include "double_word.h"  // internal: the exact stage's arithmetic
+
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <gtest/gtest.h>
 
@@ -136,6 +138,40 @@ TEST(Predicates, ExactStageAgreesWithCgal) {
   }
   EXPECT_GE(nonzero, 3900);
   EXPECT_GE(predicate_stats().filter_failures - before, 2000u);
+}
+
+// The double-word determinant gives the same bits with a fused multiply-add
+// as with Dekker's split product (both exact), so a render does not depend
+// on the machine: checked on entries like the exact stage's (differences as
+// double words, near-cancelling rows) and on random ones.
+TEST(Predicates, DoubleWordDeterminantIsTheSameWithAndWithoutFma) {
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::uniform_int_distribution<int> scale(-60, 60);
+  int differ = 0;
+  for (int k = 0; k < 20000; ++k) {
+    double hi[9], lo[9];
+    const Vec3 o(u(rng) * 1e6, u(rng), u(rng) * 1e-3);
+    for (int i = 0; i < 9; ++i) {
+      const double x = u(rng) * std::ldexp(1.0, scale(rng) / 4);
+      if (k % 2) {
+        double_word::two_sum(x, -o[i % 3], hi[i], lo[i]);  // a difference, exact as hi + lo
+      } else {
+        hi[i] = x;
+        lo[i] = 0.0;
+      }
+    }
+    if (k % 3 == 0)  // a third row near the sum of the first two: cancellation
+      for (int i = 6; i < 9; ++i) hi[i] = hi[i - 6] + hi[i - 3];
+    if (!double_word::in_det3_range(hi, lo)) continue;
+    const double_word::Det3 a = double_word::det3_with<true>(hi, lo), b = double_word::det3_with<false>(hi, lo);
+    differ += a.value.hi != b.value.hi || a.value.lo != b.value.lo || a.permanent != b.permanent;
+    double x1, y1, x2, y2;
+    double_word::two_product<true>(hi[0], hi[4], x1, y1);
+    double_word::two_product<false>(hi[0], hi[4], x2, y2);
+    differ += x1 != x2 || y1 != y2;
+  }
+  EXPECT_EQ(differ, 0);
 }
 
 // An apex at infinity is the limit of far finite apexes: upstream along the
