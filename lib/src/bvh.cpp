@@ -187,23 +187,23 @@ RayHit Bvh::intersect(std::span<const Triangle> triangles, const Ray& ray, doubl
   stack[top++] = 0;
   while (top > 0) {
     const Node& node = nodes_[stack[--top]];
-    // Slab test, conservative against rounding (it only prunes).
+    // Slab test, conservative against rounding (it only prunes), with one
+    // branch at the end rather than one per axis.
     double t0 = t_min, t1 = t_best;
-    bool miss = false;
+    bool outside = false;
     const Vec3* faces[2] = {&node.box.lo, &node.box.hi};
-    for (int k = 0; k < 3 && !miss; ++k) {
+    for (int k = 0; k < 3; ++k) {
       if (parallel[k]) {
         // Strictly outside the slab misses; on its plane, as inside, does not.
-        miss = ray.origin[k] < node.box.lo[k] || ray.origin[k] > node.box.hi[k];
+        outside |= ray.origin[k] < node.box.lo[k] || ray.origin[k] > node.box.hi[k];
         continue;
       }
       const double ta = ((*faces[near_face[k]])[k] - ray.origin[k]) * inv[k];
       const double tb = ((*faces[far_face[k]])[k] - ray.origin[k]) * inv[k] * (1.0 + 4e-16);  // Ize 2013
       t0 = std::max(t0, ta);
       t1 = std::min(t1, tb);
-      miss = t0 > t1;
     }
-    if (miss) continue;
+    if (outside || t0 > t1) continue;
     if (node.count > 0) {
       for (std::uint32_t i = node.first; i < node.first + node.count; ++i) {
         const int tri = order_[i];
