@@ -14,9 +14,11 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <random>
+#include <vector>
 
 namespace frustra {
 namespace {
@@ -121,7 +123,8 @@ BENCHMARK(BM_RenderDefaultScene)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 // The showcase scenes rendered as frustra-render renders them (320 wide, 16
 // spp, edge sampling at 64), under a kernel (0 double, 1 filtered, 2 exact)
-// on some threads: wall time, with the light and camera passes as counters.
+// on some threads: the light and camera passes as counters (the light pass's
+// median over its repetitions) and the wall time of the whole, with them.
 // bench/showcase.sh runs these and prints the speed-ups and kernel ratios.
 void showcase(benchmark::State& state, const std::string& path) {
   const Scene scene = load_gltf(std::string(FRUSTRA_DATA_DIR) + "/" + path);
@@ -136,12 +139,21 @@ void showcase(benchmark::State& state, const std::string& path) {
   double light = 0.0, camera = 0.0;
   LightTransport t;
   for (auto _ : state) {
-    const auto t0 = std::chrono::steady_clock::now();
-    t = trace_lights(scene, trace);
+    // A light pass of a tenth of a second is at the mercy of the machine's
+    // other work: it is repeated for half a second (at most 15 times) and its
+    // median counted.
+    std::vector<double> lights;
+    for (double spent = 0.0; spent < 0.5 && lights.size() < 15;) {
+      const auto t0 = std::chrono::steady_clock::now();
+      t = trace_lights(scene, trace);
+      lights.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      spent += lights.back();
+    }
+    std::sort(lights.begin(), lights.end());
     const auto t1 = std::chrono::steady_clock::now();
     const FootprintIndex index(t.footprints, scene.triangles);
     benchmark::DoNotOptimize(render_camera(scene, index, ro));
-    light += std::chrono::duration<double>(t1 - t0).count();
+    light += lights[lights.size() / 2];
     camera += std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
   }
   report(state, scene, t);

@@ -2,8 +2,9 @@
 # The showcase scenes (data/scenes and the shared glass_sphere and
 # mirror_shadow) rendered as frustra-render renders them, 320 wide: each under
 # the double and the filtered kernel on 1 and 2 threads, 3 repetitions in one
-# run (Google Benchmark, wall time). Prints medians, the speed-up from 1 to 2
-# threads and the filtered kernel's cost against the double kernel's.
+# run, interleaved (Google Benchmark, wall time; each light pass is repeated
+# for half a second and its median taken). Prints medians, the speed-up from 1
+# to 2 threads and the filtered kernel's cost against the double kernel's.
 #
 #   bench/showcase.sh [--repetitions N] [--filter REGEX]
 set -euo pipefail
@@ -33,15 +34,17 @@ for b in runs:
         continue
     m = re.match(r"Showcase/(\w+)/kernel:(\d)/threads:(\d+)", b["run_name"])
     if m:
-        med[(m[1], int(m[2]), int(m[3]))] = (b["real_time"] / 1e3, b["light_s"], b["camera_s"], b["fragments"])
-print("| scene | fragments | filtered, 1 thread | filtered, 2 threads | speed-up 1 -> 2 | double, 2 threads "
-      "| filtered / double (light pass) | filtered / double (whole) |")
-print("|---|---|---|---|---|---|---|---|")
+        # A render's time: one light pass (the median of its repetitions) and the camera pass.
+        med[(m[1], int(m[2]), int(m[3]))] = (b["light_s"] + b["camera_s"], b["light_s"], b["camera_s"], b["fragments"])
+print("| scene | fragments | filtered, 1 thread | filtered, 2 threads | speed-up 1 -> 2 | double, 1 thread "
+      "| double, 2 threads | filtered / double, light pass (1, 2 threads) | filtered / double, whole (1, 2 threads) |")
+print("|---|---|---|---|---|---|---|---|---|")
 for scene in dict.fromkeys(k[0] for k in med):
-    f1, f2, d2 = med.get((scene, 1, 1)), med.get((scene, 1, 2)), med.get((scene, 0, 2))
-    if not (f1 and f2 and d2):
+    f1, f2, d1, d2 = (med.get((scene, k, t)) for k, t in ((1, 1), (1, 2), (0, 1), (0, 2)))
+    if not (f1 and f2 and d1 and d2):
         continue
-    print("| %s | %d | %.2f s (light %.2f) | %.2f s (light %.2f) | %.2fx (light %.2fx) | %.2f s (light %.2f) | %.2fx | %.2fx |"
-          % (scene, f2[3], f1[0], f1[1], f2[0], f2[1], f1[0] / f2[0], f1[1] / f2[1], d2[0], d2[1],
-             f2[1] / d2[1], f2[0] / d2[0]))
+    print("| %s | %d | %.2f s (light %.3f) | %.2f s (light %.3f) | %.2fx (light %.2fx) | %.2f s (light %.3f) "
+          "| %.2f s (light %.3f) | %.2fx, %.2fx | %.2fx, %.2fx |"
+          % (scene, f2[3], f1[0], f1[1], f2[0], f2[1], f1[0] / f2[0], f1[1] / f2[1], d1[0], d1[1], d2[0], d2[1],
+             f1[1] / d1[1], f2[1] / d2[1], f1[0] / d1[0], f2[0] / d2[0]))
 PY

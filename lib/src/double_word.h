@@ -3,7 +3,9 @@
 // the filtered constructions' fallback (exact_constructions.cpp).
 #pragma once
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <initializer_list>
 
 namespace frustra::double_word {
@@ -73,11 +75,14 @@ inline DoubleWord difference(double a, double b) {
 
 // det(rows) of a 3x3 matrix whose entries are double words (hi[i] + lo[i]
 // exactly), with its permanent P (the sum of the six triple products' sizes,
-// in doubles). Each triple product is off by at most 32.01u^2 of its size and
-// the five sums add at most 15.01u^2 of the sum of the sizes, so |value - det|
-// < 48u^2 P; error_bound() adds margin for P's own rounding. Valid for entries
-// within 2^-300 .. 2^250 and P above 2^-800 (what underflows is then far below
-// the bound); the caller checks the entries, `valid` the permanent.
+// in doubles), expanded along the first row: det = sum_k a_k m_k, m_k the
+// 2x2 minors of the other rows. A minor's two products are off by 16u^2 of
+// their sizes and their difference adds 3.01u^2, so it is off by 19.02u^2 of
+// the sum S of its products' sizes; times a_k, 35.03u^2 of |a_k| S; the two
+// sums add 6.04u^2 of P. So |value - det| < 41.1u^2 P; error_bound() allows
+// 64u^2 P, margin for P's own rounding. Valid for entries within
+// 2^-300 .. 2^250 and P above 2^-800 (what underflows is then far below the
+// bound); the caller checks the entries, `valid` the permanent.
 struct Det3 {
   DoubleWord value;
   double permanent = 0.0;
@@ -86,15 +91,16 @@ struct Det3 {
 };
 template <bool kFma>
 inline Det3 det3_with(const double (&hi)[9], const double (&lo)[9]) {
-  static constexpr int kTerms[6][3] = {{0, 4, 8}, {0, 5, 7}, {1, 3, 8}, {1, 5, 6}, {2, 3, 7}, {2, 4, 6}};
-  static constexpr bool kNegative[6] = {false, true, true, false, false, true};
+  auto entry = [&](int i) { return DoubleWord{hi[i], lo[i]}; };
   Det3 d;
-  for (int t = 0; t < 6; ++t) {
-    const int i = kTerms[t][0], j = kTerms[t][1], k = kTerms[t][2];
-    const DoubleWord p = multiply<kFma>(multiply<kFma>({hi[i], lo[i]}, {hi[j], lo[j]}), {hi[k], lo[k]});
-    d.value = d.value + (kNegative[t] ? -p : p);
-    d.permanent += std::abs(hi[i]) * std::abs(hi[j]) * std::abs(hi[k]);
+  DoubleWord terms[3];
+  for (int k = 0; k < 3; ++k) {
+    const int i = 3 + (k + 1) % 3, j = 3 + (k + 2) % 3;  // m_k = b_i c_j - b_j c_i, of rows 1 and 2
+    const DoubleWord minor = multiply<kFma>(entry(i), entry(j + 3)) + -multiply<kFma>(entry(j), entry(i + 3));
+    terms[k] = multiply<kFma>(entry(k), minor);
+    d.permanent += std::abs(hi[k]) * (std::abs(hi[i] * hi[j + 3]) + std::abs(hi[j] * hi[i + 3]));
   }
+  d.value = (terms[0] + terms[1]) + terms[2];
   return d;
 }
 // det3_with on this machine's fastest exact product (double_word.cpp): the
@@ -104,10 +110,15 @@ Det3 det3(const double (&hi)[9], const double (&lo)[9]);
 // Whether every nonzero part of the entries lies within 2^-300 .. 2^250, the
 // range in which det3's bound, and Dekker's product, hold.
 inline bool in_det3_range(const double (&hi)[9], const double (&lo)[9]) {
+  // On the exponent bits, without branches: 2^-300 <= |x| < 2^250 is a biased
+  // exponent in [723, 1272]; zero is let through.
+  bool out = false;
   for (int i = 0; i < 9; ++i)
-    for (double x : {hi[i], lo[i]})
-      if (x != 0.0 && !(std::abs(x) >= 0x1p-300 && std::abs(x) <= 0x1p250)) return false;
-  return true;
+    for (double x : {hi[i], lo[i]}) {
+      const std::uint64_t bits = std::bit_cast<std::uint64_t>(x) << 1;  // without the sign
+      out |= bits != 0 && (bits >> 53) - 723 > 1272 - 723;
+    }
+  return !out;
 }
 
 }  // namespace frustra::double_word

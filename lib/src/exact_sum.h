@@ -22,22 +22,25 @@ namespace frustra {
 class ExactSum {
  public:
   void add(double x) {
-    if (x == 0.0) return;
     const std::uint64_t bits = std::bit_cast<std::uint64_t>(x);
-    const int biased = int(bits >> 52 & 0x7ff);
-    std::int64_t mantissa = std::int64_t(bits & ((std::uint64_t(1) << 52) - 1));
-    if (biased != 0) mantissa |= std::int64_t(1) << 52;
-    // x = mantissa * 2^(biased - 1075) (subnormals: biased 0 stands for 1).
-    const int shift = std::max(biased, 1) - 1075 + kBias;  // the mantissa's lowest bit, from bit 0
-    const int limb = shift / 32, offset = shift % 32;
+    if ((bits << 1) == 0) return;  // either zero
+    const unsigned biased = unsigned(bits >> 52) & 0x7ff;
+    std::uint64_t mantissa = bits & ((std::uint64_t(1) << 52) - 1);
+    if (biased != 0) mantissa |= std::uint64_t(1) << 52;
+    // x = mantissa * 2^(biased - 1075) (subnormals: biased 0 stands for 1),
+    // so its lowest bit is bit max(biased, 1) - 1 of the accumulator.
+    const unsigned shift = std::max(biased, 1u) - 1;
+    const unsigned limb = shift / 32, offset = shift % 32;
     // The mantissa shifted into place spans at most 85 bits: three limbs.
     const unsigned __int128 placed = static_cast<unsigned __int128>(mantissa) << offset;
-    const std::int64_t sign = bits >> 63 ? -1 : 1;
-    limbs_[limb] += sign * std::int64_t(std::uint64_t(placed) & 0xffffffffu);
-    limbs_[limb + 1] += sign * std::int64_t(std::uint64_t(placed >> 32) & 0xffffffffu);
-    limbs_[limb + 2] += sign * std::int64_t(std::uint64_t(placed >> 64));
-    low_ = std::min(low_, limb);
-    high_ = std::max(high_, limb + 3);  // and a spare: the carries of 2^31 additions fit in it
+    // Negated without a branch when x is negative: (v ^ -1) + 1 = -v.
+    const std::int64_t negative = std::int64_t(bits >> 63);
+    auto signed_part = [&](std::uint64_t v) { return (std::int64_t(v) ^ -negative) + negative; };
+    limbs_[limb] += signed_part(std::uint64_t(placed) & 0xffffffffu);
+    limbs_[limb + 1] += signed_part(std::uint64_t(placed >> 32) & 0xffffffffu);
+    limbs_[limb + 2] += signed_part(std::uint64_t(placed >> 64));
+    low_ = std::min(low_, int(limb));
+    high_ = std::max(high_, int(limb) + 3);  // and a spare: the carries of 2^31 additions fit in it
   }
   Sign sign() {
     settle();
