@@ -9,7 +9,7 @@ pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 
 add_library(frustra SHARED
   src/predicates.cpp
-  src/double_word.cpp
+  src/fma_dispatch.cpp
   src/exact_constructions.cpp
   src/polygon.cpp
   src/ray_field.cpp

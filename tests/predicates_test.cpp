@@ -1,6 +1,7 @@
 #include "frustra/predicates.h"
 
 #include "double_word.h"  // internal: the exact stage's arithmetic
+#include "exact_sum.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <gtest/gtest.h>
@@ -140,11 +141,11 @@ TEST(Predicates, ExactStageAgreesWithCgal) {
   EXPECT_GE(predicate_stats().filter_failures - before, 2000u);
 }
 
-// The double-word determinant gives the same bits with a fused multiply-add
-// as with Dekker's split product (both exact), so a render does not depend
-// on the machine: checked on entries like the exact stage's (differences as
-// double words, near-cancelling rows) and on random ones.
-TEST(Predicates, DoubleWordDeterminantIsTheSameWithAndWithoutFma) {
+// The double-word determinant and the exact sum give the same bits with a
+// fused multiply-add as with Dekker's split product (both exact), so a render
+// does not depend on the machine: checked on entries like the exact stage's
+// (differences as double words, near-cancelling rows) and on random ones.
+TEST(Predicates, ExactStageIsTheSameWithAndWithoutFma) {
   std::mt19937_64 rng(23);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::uniform_int_distribution<int> scale(-60, 60);
@@ -166,6 +167,7 @@ TEST(Predicates, DoubleWordDeterminantIsTheSameWithAndWithoutFma) {
     if (!double_word::in_det3_range(hi, lo)) continue;
     const double_word::Det3 a = double_word::det3_with<true>(hi, lo), b = double_word::det3_with<false>(hi, lo);
     differ += a.value.hi != b.value.hi || a.value.lo != b.value.lo || a.permanent != b.permanent;
+    differ += exact_det3_with<true>(hi, lo).rounded() != exact_det3_with<false>(hi, lo).rounded();
     double x1, y1, x2, y2;
     double_word::two_product<true>(hi[0], hi[4], x1, y1);
     double_word::two_product<false>(hi[0], hi[4], x2, y2);

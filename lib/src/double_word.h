@@ -103,7 +103,7 @@ inline Det3 det3_with(const double (&hi)[9], const double (&lo)[9]) {
   d.value = (terms[0] + terms[1]) + terms[2];
   return d;
 }
-// det3_with on this machine's fastest exact product (double_word.cpp): the
+// det3_with on this machine's fastest exact product (fma_dispatch.cpp): the
 // same bits either way.
 Det3 det3(const double (&hi)[9], const double (&lo)[9]);
 

@@ -104,10 +104,11 @@ class ExactSum {
 
 // det(rows), each entry the exact sum hi + lo of two doubles, as an exact
 // sum: its six triple products expanded over the parts into sums of doubles
-// by Dekker's product, which is exact when no partial product underflows or
-// overflows. That holds for entries whose nonzero parts lie within
-// 2^-300 .. 2^250 (double_word::in_det3_range), which the caller checks.
-inline ExactSum exact_det3(const double (&hi)[9], const double (&lo)[9]) {
+// by exact products (double_word.h), which are exact when no partial product
+// underflows or overflows. That holds for entries whose nonzero parts lie
+// within 2^-300 .. 2^250 (double_word::in_det3_range), which the caller checks.
+template <bool kFma>
+inline ExactSum exact_det3_with(const double (&hi)[9], const double (&lo)[9]) {
   // det = m0 m4 m8 - m0 m5 m7 - m1 m3 m8 + m1 m5 m6 + m2 m3 m7 - m2 m4 m6
   static constexpr int kTerms[6][3] = {{0, 4, 8}, {0, 5, 7}, {1, 3, 8}, {1, 5, 6}, {2, 3, 7}, {2, 4, 6}};
   static constexpr bool kNegative[6] = {false, true, true, false, false, true};
@@ -118,17 +119,19 @@ inline ExactSum exact_det3(const double (&hi)[9], const double (&lo)[9]) {
       for (double y : {hi[j], lo[j]}) {
         if (x == 0.0 || y == 0.0) continue;
         double p1, p0;
-        double_word::two_product(x, y, p1, p0);
+        double_word::two_product<kFma>(x, y, p1, p0);
         for (double z : {hi[k], lo[k]}) {
           if (z == 0.0) continue;
           double q[4];
-          double_word::two_product(p1, z, q[0], q[1]);
-          double_word::two_product(p0, z, q[2], q[3]);
+          double_word::two_product<kFma>(p1, z, q[0], q[1]);
+          double_word::two_product<kFma>(p0, z, q[2], q[3]);
           for (double v : q) sum.add(kNegative[t] ? -v : v);
         }
       }
   }
   return sum;
 }
+// exact_det3_with on this machine's fastest exact product (fma_dispatch.cpp).
+ExactSum exact_det3(const double (&hi)[9], const double (&lo)[9]);
 
 }  // namespace frustra
