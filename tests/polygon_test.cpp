@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <random>
 
 namespace frustra {
@@ -160,6 +161,38 @@ TEST(Polygon, CrossingsOfEdgesNearlyInThePlaneAreAccurate) {
   }
   EXPECT_GT(checked, 10000);
   EXPECT_GT(nudged, 10000);
+}
+
+// A polygon cut by a plane, then by the same plane flipped (a neighbour's cut
+// along a shared edge): within an OnPlaneScope the second cut leaves it whole,
+// its constructed vertices known to lie on the plane. Without the scope their
+// exact sides are those of their rounding errors, and slivers fall off.
+TEST(Polygon, ConstructedVerticesLieOnTheirPlanes) {
+  std::mt19937_64 rng(29);
+  std::uniform_real_distribution<double> d(-1.0, 1.0);
+  int slivers_without = 0, slivers_within = 0, cuts = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const ConvexPolygon square{{{-1, 0, -1}, {-1, 0, 1}, {1, 0, 1}, {1, 0, -1}}};
+    const PointPlane plane{Vec3(d(rng), 3.0 + d(rng), d(rng)), {d(rng), d(rng), d(rng)}, {d(rng), d(rng), d(rng)}};
+    for (const bool scoped : {false, true}) {
+      std::optional<OnPlaneScope> scope;
+      if (scoped) scope.emplace();
+      ConvexPolygon pos, neg;
+      split(square, plane, &pos, &neg);
+      if (pos.empty() || neg.empty()) continue;
+      cuts += scoped;
+      for (const ConvexPolygon* half : {&pos, &neg}) {
+        ConvexPolygon again_pos, again_neg;
+        split(*half, plane.flipped(), &again_pos, &again_neg);
+        // The half lies on one side of the flipped plane: nothing on the other.
+        const bool sliver = !(half == &pos ? again_pos : again_neg).empty();
+        (scoped ? slivers_within : slivers_without) += sliver;
+      }
+    }
+  }
+  EXPECT_GT(cuts, 1000);
+  EXPECT_EQ(slivers_within, 0);
+  EXPECT_GT(slivers_without, 100);  // what the scope is for
 }
 
 TEST(Polygon, VerticesOnThePlaneGoToBothSides) {

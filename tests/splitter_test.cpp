@@ -1,4 +1,5 @@
 #include "frustra/bvh.h"
+#include "frustra/gltf_loader.h"
 #include "frustra/splitter.h"
 #include "frustra/tracer.h"
 #include "support/reference.h"
@@ -305,6 +306,24 @@ TEST(Splitter, CoincidentCopiesCutByTheNearPlane) {
     EXPECT_GT(lit[0], 0.1 * want) << prism;
     EXPECT_LE(lit[1], 1e-15 * want) << prism;
   }
+}
+
+// A room of boxes on a floor, its meshes' triangles sharing edges: every
+// piece cut along a triangle's cone is cut again by its neighbour's copy of
+// the plane. The exact kernel's constructed points lie on their planes, so the
+// second cut is clean; the filtered kernel's are rounded, and it knows them
+// (OnPlaneScope) rather than cut slivers along every shared edge. Before it
+// did, it split this room into 43% more fragments than the exact kernel.
+TEST(Splitter, SharedEdgesCutNoSlivers) {
+  const Scene scene = load_gltf(testing::data_dir() + "/scenes/shadows_room.gltf");
+  std::uint64_t fragments[2];
+  for (const Kernel k : {Kernel::Filtered, Kernel::Exact}) {
+    TraceOptions options;
+    options.kernel = k;
+    options.bands = default_bands(scene);
+    fragments[k == Kernel::Exact] = trace_lights(scene, options).stats.fragments;
+  }
+  EXPECT_LE(double(fragments[0]), 1.15 * double(fragments[1])) << fragments[0] << " vs " << fragments[1];
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 
 #include "double_word.h"
 #include "exact_sum.h"
+#include "on_plane_memo.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Mpzf.h>
@@ -37,6 +38,11 @@ constexpr double kO3dBound = (7.0 + 56.0 * kEps) * kEps;
 constexpr double kO2dBound = (3.0 + 16.0 * kEps) * kEps;
 // Below this magnitude products may underflow and the bound is void.
 constexpr double kUnderflowGuard = 1e-250;
+// Within an OnPlaneScope, how near a plane (|det| over the permanent) a point
+// the filter has certified may lie and still be looked for among the points
+// constructed on it: a crossing is built to kCrossingAccuracy (1e-12) of its
+// segment, so its determinant can exceed the filter's bound.
+constexpr double kOnPlaneBand = 0x1p-30;
 
 Sign from_cgal(CGAL::Sign s) {
   return s == CGAL::POSITIVE ? Sign::Positive : s == CGAL::NEGATIVE ? Sign::Negative : Sign::Zero;
@@ -49,8 +55,11 @@ Sign from_cgal(CGAL::Sign s) {
 struct ThreadState {
   Kernel kernel = Kernel::Filtered;
   PredicateStats stats;
+  OnPlaneMemo* on_plane = nullptr;  // within an OnPlaneScope
 };
 [[gnu::tls_model("initial-exec")]] thread_local ThreadState state;
+// The memo an OnPlaneScope uses, one per thread, kept for the next split.
+thread_local OnPlaneMemo on_plane_memo;
 
 Sign counted(ThreadState& st, Sign s) {
   if (s == Sign::Zero) ++st.stats.zero_results;
@@ -142,6 +151,17 @@ PredicateStats& predicate_stats() { return state.stats; }
 
 Kernel active_kernel() { return state.kernel; }
 
+OnPlaneScope::OnPlaneScope() {
+  if (state.kernel != Kernel::Filtered) return;
+  on_plane_memo.clear();
+  state.on_plane = &on_plane_memo;
+}
+OnPlaneScope::~OnPlaneScope() { state.on_plane = nullptr; }
+
+void remember_on_plane(const Apex& a, const Vec3& b, const Vec3& c, const Vec3& x) {
+  if (state.on_plane) state.on_plane->insert(a, b, c, x);
+}
+
 KernelScope::KernelScope(Kernel kernel) : previous_(state.kernel) { state.kernel = kernel; }
 KernelScope::~KernelScope() { state.kernel = previous_; }
 
@@ -152,8 +172,10 @@ namespace {
 [[gnu::noinline, gnu::cold]] Sign orient3d_beyond_filter(ThreadState& st, const Vec3& a, const Vec3& b,
                                                          const Vec3& c, const Vec3& d) {
   ++st.stats.filter_failures;
-  // Most exact zeros are a plane tested at one of its own points.
+  // Most exact zeros are a plane tested at one of its own points, or at one
+  // constructed on it.
   if (a == d || b == d || c == d || a == b || b == c || a == c) return counted(st, Sign::Zero);
+  if (st.on_plane && st.on_plane->contains(Apex(a), b, c, d)) return counted(st, Sign::Zero);
   if (const auto s = exact_orient_sign(a, b, c, d)) return counted(st, -*s);
   return counted(st, from_cgal(CGAL::orientation(K::Point_3(a.x, a.y, a.z), K::Point_3(b.x, b.y, b.z),
                                              K::Point_3(c.x, c.y, c.z), K::Point_3(d.x, d.y, d.z))));
@@ -176,7 +198,11 @@ Sign orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   const double permanent = (std::abs(bdxcdy) + std::abs(cdxbdy)) * std::abs(adz) +
                            (std::abs(cdxady) + std::abs(adxcdy)) * std::abs(bdz) +
                            (std::abs(adxbdy) + std::abs(bdxady)) * std::abs(cdz);
-  if (const auto s = certified_sign(det, permanent)) return -*s;
+  if (const auto s = certified_sign(det, permanent)) {
+    if (st.on_plane && std::abs(det) < kOnPlaneBand * permanent && st.on_plane->contains(Apex(a), b, c, d))
+      return counted(st, Sign::Zero);
+    return -*s;
+  }
   return orient3d_beyond_filter(st, a, b, c, d);
 }
 
@@ -196,6 +222,7 @@ NT det_at_infinity(const Vec3& t, const Vec3& b, const Vec3& c, const Vec3& d) {
                                                                      const Vec3& c, const Vec3& d) {
   ++st.stats.filter_failures;
   if (b == c || b == d || c == d) return counted(st, Sign::Zero);
+  if (st.on_plane && st.on_plane->contains(Apex::infinite(t), b, c, d)) return counted(st, Sign::Zero);
   double hi[9] = {t.x, t.y, t.z}, lo[9] = {};
   bool single = true;
   for (int k = 0; k < 3; ++k) {
@@ -227,7 +254,11 @@ Sign orient3d(const Apex& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   const double permanent = (std::abs(t.x) * (std::abs(yz) + std::abs(zy)) +
                             std::abs(t.y) * (std::abs(zx) + std::abs(xz))) +
                            std::abs(t.z) * (std::abs(xy) + std::abs(yx));
-  if (const auto s = certified_sign(det, permanent)) return *s;
+  if (const auto s = certified_sign(det, permanent)) {
+    if (st.on_plane && std::abs(det) < kOnPlaneBand * permanent && st.on_plane->contains(a, b, c, d))
+      return counted(st, Sign::Zero);
+    return *s;
+  }
   return orient3d_at_infinity_beyond_filter(st, a.p, b, c, d);
 }
 

@@ -74,14 +74,19 @@ struct RoundedGeometry {
     const double error = 10.0 * kEpsilon * (glm::dot(N, glm::abs(dp_)) + glm::dot(N, glm::abs(dq_)));
     const double gap = dp - dq;  // |dp| + |dq| when the rounded signs agree with the exact ones
     // (The Double kernel is plain doubles throughout, constructions included.)
-    if ((!(error <= kCrossingAccuracy * std::abs(gap)) || !std::isfinite(gap)) && active_kernel() != Kernel::Double)
-      return exact_crossing(p, q, plane);
-    const double t = dp / gap;
-    // The exact decision says the crossing lies strictly inside the segment;
-    // keep the rounded parameter inside too.
-    if (!(t > 0.0)) return p;
-    if (!(t < 1.0)) return q;
-    return p + (q - p) * t;
+    Vec3 x;
+    if ((!(error <= kCrossingAccuracy * std::abs(gap)) || !std::isfinite(gap)) && active_kernel() != Kernel::Double) {
+      x = exact_crossing(p, q, plane);
+    } else {
+      const double t = dp / gap;
+      // The exact decision says the crossing lies strictly inside the segment;
+      // keep the rounded parameter inside too.
+      x = !(t > 0.0) ? p : !(t < 1.0) ? q : p + (q - p) * t;
+    }
+    // A point of the segment's interior lies on the plane (predicates.h); an
+    // end the parameter was clamped to keeps its own side.
+    if (x != p && x != q) remember_on_plane(plane.a, plane.b, plane.c, x);
+    return x;
   }
 
  private:

@@ -23,7 +23,11 @@ void beam_candidates(std::span<const Triangle> triangles, const Bvh& bvh, const 
 SplitResult split_beam(std::span<const Triangle> triangles, std::span<const int> candidates,
                        const Beam& beam) {
   if (active_kernel() == Kernel::Exact) return split_beam_exact(triangles, candidates, beam);
-  splitting::Parts<RoundedGeometry> parts = splitting::split<RoundedGeometry>(triangles, candidates, beam);
+  splitting::Parts<RoundedGeometry> parts;
+  {
+    const OnPlaneScope constructions;  // the split's crossings lie on their planes
+    parts = splitting::split<RoundedGeometry>(triangles, candidates, beam);
+  }
   SplitResult result;
   result.candidates = candidates.size();
   result.escaped = std::move(parts.escaped);

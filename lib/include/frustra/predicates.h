@@ -54,6 +54,26 @@ Sign orient2d(double ax, double ay, double bx, double by, double cx, double cy);
 // Whether a, b, c are collinear (exactly).
 bool collinear(const Vec3& a, const Vec3& b, const Vec3& c);
 
+// Points constructed on planes, known to lie on them. A crossing built on the
+// plane through (a, b, c) lies on it, which its rounded coordinates can only
+// approximate: tested against that plane again (either way round: the cut of
+// a neighbour sharing the edge) its exact sign is that of its rounding error,
+// and a polygon cut by one plane and then by its copy falls into slivers.
+// Within an OnPlaneScope the filtered kernel remembers each crossing it
+// constructs (remember_on_plane) and decides such a test as zero, as the exact
+// kernel's exact constructions give it. One scope is one beam's split on one
+// thread: a split's decisions depend on its own constructions only, so the
+// output stays the same on any number of threads. Other kernels, and threads
+// with no scope, ignore both.
+class OnPlaneScope {
+ public:
+  OnPlaneScope();
+  ~OnPlaneScope();
+  OnPlaneScope(const OnPlaneScope&) = delete;
+  OnPlaneScope& operator=(const OnPlaneScope&) = delete;
+};
+void remember_on_plane(const Apex& a, const Vec3& b, const Vec3& c, const Vec3& x);
+
 // Per-thread counts: predicate calls, how many the static float filter could
 // not certify (they went on to CGAL's predicate, whose interval filter and
 // exact arithmetic decide them), and how many of those were exactly zero.
