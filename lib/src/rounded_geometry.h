@@ -50,13 +50,14 @@ struct RoundedGeometry {
   //
   // A filtered construction: in doubles when a forward error bound shows the
   // crossing's parameter along the segment accurate to kCrossingAccuracy,
-  // otherwise in double words or from exact distances (exact_constructions.h). The double
-  // path takes the plane's normal as (u - a) x (w - u), with u, w the sorted b,
-  // c, and measures distances from u: the same plane as (b - a) x (c - a), but
-  // well conditioned when b and c are close and far from a (the side of a thin
-  // beam seen from a distant virtual apex). What is left ill conditioned is a
-  // segment nearly parallel to the plane (nearly coplanar triangles cutting
-  // each other), and that goes exact.
+  // otherwise in double words or from exact distances (exact_constructions.h).
+  // The double path takes the plane's normal as (u - a) x (w - u), with u, w
+  // the sorted b, c, and measures distances from u: the same plane as
+  // (b - a) x (c - a), but well conditioned when b and c are close and far
+  // from a (the side of a thin beam seen from a distant virtual apex). What is
+  // left ill conditioned is a segment nearly parallel to the plane (nearly
+  // coplanar triangles cutting each other, or an edge cut before by the same
+  // plane), and that goes on to double words or exact distances.
   static Point crossing(Point p, Point q, const Plane& plane) {
     if (lex_less(q, p)) std::swap(p, q);
     const bool swapped = lex_less(plane.c, plane.b);
