@@ -66,12 +66,6 @@ inline DoubleWord multiply(DoubleWord x, DoubleWord y) {
   two_product<kFma>(x.hi, y.hi, ch, cl1);
   return fast_two_sum(ch, cl1 + (x.hi * y.lo + x.lo * y.hi));
 }
-// The exact difference a - b of two doubles, as a double word.
-inline DoubleWord difference(double a, double b) {
-  DoubleWord d;
-  two_sum(a, -b, d.hi, d.lo);
-  return d;
-}
 
 // det(rows) of a 3x3 matrix whose entries are double words (hi[i] + lo[i]
 // exactly), with its permanent P (the sum of the six triple products' sizes,

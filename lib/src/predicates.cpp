@@ -61,6 +61,12 @@ struct ThreadState {
 // The memo an OnPlaneScope uses, one per thread, kept for the next split.
 thread_local OnPlaneMemo on_plane_memo;
 
+// Whether d is a point this thread's split constructed on the plane (a, b, c)
+// (OnPlaneScope, predicates.h).
+bool constructed_on(const ThreadState& st, const Apex& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  return st.on_plane && st.on_plane->contains(a, b, c, d);
+}
+
 Sign counted(ThreadState& st, Sign s) {
   if (s == Sign::Zero) ++st.stats.zero_results;
   return s;
@@ -175,7 +181,7 @@ namespace {
   // Most exact zeros are a plane tested at one of its own points, or at one
   // constructed on it.
   if (a == d || b == d || c == d || a == b || b == c || a == c) return counted(st, Sign::Zero);
-  if (st.on_plane && st.on_plane->contains(Apex(a), b, c, d)) return counted(st, Sign::Zero);
+  if (constructed_on(st, Apex(a), b, c, d)) return counted(st, Sign::Zero);
   if (const auto s = exact_orient_sign(a, b, c, d)) return counted(st, -*s);
   return counted(st, from_cgal(CGAL::orientation(K::Point_3(a.x, a.y, a.z), K::Point_3(b.x, b.y, b.z),
                                              K::Point_3(c.x, c.y, c.z), K::Point_3(d.x, d.y, d.z))));
@@ -199,7 +205,7 @@ Sign orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
                            (std::abs(cdxady) + std::abs(adxcdy)) * std::abs(bdz) +
                            (std::abs(adxbdy) + std::abs(bdxady)) * std::abs(cdz);
   if (const auto s = certified_sign(det, permanent)) {
-    if (st.on_plane && std::abs(det) < kOnPlaneBand * permanent && st.on_plane->contains(Apex(a), b, c, d))
+    if (std::abs(det) < kOnPlaneBand * permanent && constructed_on(st, Apex(a), b, c, d))
       return counted(st, Sign::Zero);
     return -*s;
   }
@@ -222,7 +228,7 @@ NT det_at_infinity(const Vec3& t, const Vec3& b, const Vec3& c, const Vec3& d) {
                                                                      const Vec3& c, const Vec3& d) {
   ++st.stats.filter_failures;
   if (b == c || b == d || c == d) return counted(st, Sign::Zero);
-  if (st.on_plane && st.on_plane->contains(Apex::infinite(t), b, c, d)) return counted(st, Sign::Zero);
+  if (constructed_on(st, Apex::infinite(t), b, c, d)) return counted(st, Sign::Zero);
   double hi[9] = {t.x, t.y, t.z}, lo[9] = {};
   bool single = true;
   for (int k = 0; k < 3; ++k) {
@@ -255,7 +261,7 @@ Sign orient3d(const Apex& a, const Vec3& b, const Vec3& c, const Vec3& d) {
                             std::abs(t.y) * (std::abs(zx) + std::abs(xz))) +
                            std::abs(t.z) * (std::abs(xy) + std::abs(yx));
   if (const auto s = certified_sign(det, permanent)) {
-    if (st.on_plane && std::abs(det) < kOnPlaneBand * permanent && st.on_plane->contains(a, b, c, d))
+    if (std::abs(det) < kOnPlaneBand * permanent && constructed_on(st, a, b, c, d))
       return counted(st, Sign::Zero);
     return *s;
   }
