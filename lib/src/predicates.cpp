@@ -77,15 +77,15 @@ Sign naive_sign(ThreadState& st, double x) {
   return counted(st, x > 0.0 ? Sign::Positive : x < 0.0 ? Sign::Negative : Sign::Zero);
 }
 
-// The sign of a 3x3 determinant evaluated as orient3d's expansion, when
-// Shewchuk's static bound on that evaluation (from its permanent) certifies it.
-std::optional<Sign> certified_sign(double det, double permanent) {
-  if (!(permanent > kUnderflowGuard)) return std::nullopt;  // products may have underflowed
-  const double bound = kO3dBound * permanent;
-  if (det > bound) return Sign::Positive;
-  if (-det > bound) return Sign::Negative;
-  return std::nullopt;  // NaN and infinities fail both comparisons
+// Whether Shewchuk's static bound on orient3d's expansion (from its
+// permanent) certifies the sign of the rounded determinant. Not for NaN and
+// infinities (they fail the comparison), nor when products may have
+// underflowed. One test for both signs: the callers branch on the sign anyway.
+bool certified(double det, double permanent) {
+  return std::abs(det) > kO3dBound * permanent && permanent > kUnderflowGuard;
 }
+
+Sign sign_of(double x) { return x > 0.0 ? Sign::Positive : Sign::Negative; }
 
 }  // namespace
 
@@ -204,10 +204,10 @@ Sign orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   const double permanent = (std::abs(bdxcdy) + std::abs(cdxbdy)) * std::abs(adz) +
                            (std::abs(cdxady) + std::abs(adxcdy)) * std::abs(bdz) +
                            (std::abs(adxbdy) + std::abs(bdxady)) * std::abs(cdz);
-  if (const auto s = certified_sign(det, permanent)) {
+  if (certified(det, permanent)) [[likely]] {
     if (std::abs(det) < kOnPlaneBand * permanent && constructed_on(st, Apex(a), b, c, d))
       return counted(st, Sign::Zero);
-    return -*s;
+    return sign_of(-det);
   }
   return orient3d_beyond_filter(st, a, b, c, d);
 }
@@ -260,10 +260,10 @@ Sign orient3d(const Apex& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   const double permanent = (std::abs(t.x) * (std::abs(yz) + std::abs(zy)) +
                             std::abs(t.y) * (std::abs(zx) + std::abs(xz))) +
                            std::abs(t.z) * (std::abs(xy) + std::abs(yx));
-  if (const auto s = certified_sign(det, permanent)) {
+  if (certified(det, permanent)) [[likely]] {
     if (std::abs(det) < kOnPlaneBand * permanent && constructed_on(st, a, b, c, d))
       return counted(st, Sign::Zero);
-    return *s;
+    return sign_of(det);
   }
   return orient3d_at_infinity_beyond_filter(st, a.p, b, c, d);
 }
@@ -288,7 +288,7 @@ Sign orient3d(const PreparedOrientation& p, const Apex& a, const Vec3& b, const 
   if (st.kernel == Kernel::Double) return ++st.stats.calls, naive_sign(st, det);
   const double permanent =
       (std::abs(w.x) * p.magnitudes.x + std::abs(w.y) * p.magnitudes.y) + std::abs(w.z) * p.magnitudes.z;
-  if (const auto s = certified_sign(det, permanent)) return ++st.stats.calls, *s;
+  if (certified(det, permanent)) [[likely]] return ++st.stats.calls, sign_of(det);
   return orient3d(a, b, c, x);  // counts the call, and decides
 }
 
