@@ -77,6 +77,39 @@ Sign naive_sign(ThreadState& st, double x) {
   return counted(st, x > 0.0 ? Sign::Positive : x < 0.0 ? Sign::Negative : Sign::Zero);
 }
 
+// A 3x3 determinant expanded along one row as Shewchuk's orient3d expands
+// it, from rounded differences: det = sum r_k (p_k - q_k), p_k and q_k the
+// rounded products of its minors, and its permanent sum |r_k| (|p_k| + |q_k|)
+// for the filter's bound. The permanent is taken only after the Double
+// kernel has returned: computed before, it costs that kernel 5%.
+struct Expansion {
+  double r[3], p[3], q[3];
+  double det() const { return (r[0] * (p[0] - q[0]) + r[1] * (p[1] - q[1])) + r[2] * (p[2] - q[2]); }
+  double permanent() const {
+    return (std::abs(r[0]) * (std::abs(p[0]) + std::abs(q[0])) +
+            std::abs(r[1]) * (std::abs(p[1]) + std::abs(q[1]))) +
+           std::abs(r[2]) * (std::abs(p[2]) + std::abs(q[2]));
+  }
+};
+
+// orient3d(a, b, c, d) = sign det(b - a, c - a, d - a) = -sign det(a - d, b - d, c - d):
+// the latter, expanded along its last column.
+Expansion orientation_expansion(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  const double adx = a.x - d.x, ady = a.y - d.y, adz = a.z - d.z;
+  const double bdx = b.x - d.x, bdy = b.y - d.y, bdz = b.z - d.z;
+  const double cdx = c.x - d.x, cdy = c.y - d.y, cdz = c.z - d.z;
+  return {{adz, bdz, cdz}, {bdx * cdy, cdx * ady, adx * bdy}, {cdx * bdy, adx * cdy, bdx * ady}};
+}
+
+// det(t, c - b, d - b) expanded along t, for an apex at infinity (travelling
+// along t): orient3d's operations on rows that are rounded differences or
+// exact (t), so the same static bound certifies it.
+Expansion orientation_expansion_at_infinity(const Vec3& t, const Vec3& b, const Vec3& c, const Vec3& d) {
+  const double ux = c.x - b.x, uy = c.y - b.y, uz = c.z - b.z;
+  const double vx = d.x - b.x, vy = d.y - b.y, vz = d.z - b.z;
+  return {{t.x, t.y, t.z}, {uy * vz, uz * vx, ux * vy}, {uz * vy, ux * vz, uy * vx}};
+}
+
 // Whether Shewchuk's static bound on orient3d's expansion (from its
 // permanent) certifies the sign of the rounded determinant. Not for NaN and
 // infinities (they fail the comparison), nor when products may have
@@ -192,22 +225,14 @@ namespace {
 Sign orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   ThreadState& st = state;
   ++st.stats.calls;
-  // CGAL's orientation(a, b, c, d) = sign det(b - a, c - a, d - a) = -sign det(a - d, b - d, c - d).
-  const double adx = a.x - d.x, ady = a.y - d.y, adz = a.z - d.z;
-  const double bdx = b.x - d.x, bdy = b.y - d.y, bdz = b.z - d.z;
-  const double cdx = c.x - d.x, cdy = c.y - d.y, cdz = c.z - d.z;
-  const double bdxcdy = bdx * cdy, cdxbdy = cdx * bdy;
-  const double cdxady = cdx * ady, adxcdy = adx * cdy;
-  const double adxbdy = adx * bdy, bdxady = bdx * ady;
-  const double det = adz * (bdxcdy - cdxbdy) + bdz * (cdxady - adxcdy) + cdz * (adxbdy - bdxady);
-  if (st.kernel == Kernel::Double) return naive_sign(st, -det);
-  const double permanent = (std::abs(bdxcdy) + std::abs(cdxbdy)) * std::abs(adz) +
-                           (std::abs(cdxady) + std::abs(adxcdy)) * std::abs(bdz) +
-                           (std::abs(adxbdy) + std::abs(bdxady)) * std::abs(cdz);
-  if (certified(det, permanent)) [[likely]] {
+  const Expansion e = orientation_expansion(a, b, c, d);
+  const double det = -e.det();
+  if (st.kernel == Kernel::Double) return naive_sign(st, det);
+  const double permanent = e.permanent();
+  if (certified(det, permanent)) {
     if (std::abs(det) < kOnPlaneBand * permanent && constructed_on(st, Apex(a), b, c, d))
       return counted(st, Sign::Zero);
-    return sign_of(-det);
+    return sign_of(det);
   }
   return orient3d_beyond_filter(st, a, b, c, d);
 }
@@ -248,19 +273,11 @@ Sign orient3d(const Apex& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   if (!a.at_infinity) return orient3d(a.p, b, c, d);
   ThreadState& st = state;
   ++st.stats.calls;
-  // det(t, c - b, d - b) expanded along t: the operations of orient3d's
-  // expansion on rows that are rounded differences or exact (t), so the same
-  // static bound certifies it.
-  const Vec3& t = a.p;
-  const double ux = c.x - b.x, uy = c.y - b.y, uz = c.z - b.z;
-  const double vx = d.x - b.x, vy = d.y - b.y, vz = d.z - b.z;
-  const double yz = uy * vz, zy = uz * vy, zx = uz * vx, xz = ux * vz, xy = ux * vy, yx = uy * vx;
-  const double det = (t.x * (yz - zy) + t.y * (zx - xz)) + t.z * (xy - yx);
+  const Expansion e = orientation_expansion_at_infinity(a.p, b, c, d);
+  const double det = e.det();
   if (st.kernel == Kernel::Double) return naive_sign(st, det);
-  const double permanent = (std::abs(t.x) * (std::abs(yz) + std::abs(zy)) +
-                            std::abs(t.y) * (std::abs(zx) + std::abs(xz))) +
-                           std::abs(t.z) * (std::abs(xy) + std::abs(yx));
-  if (certified(det, permanent)) [[likely]] {
+  const double permanent = e.permanent();
+  if (certified(det, permanent)) {
     if (std::abs(det) < kOnPlaneBand * permanent && constructed_on(st, a, b, c, d))
       return counted(st, Sign::Zero);
     return sign_of(det);
@@ -288,7 +305,7 @@ Sign orient3d(const PreparedOrientation& p, const Apex& a, const Vec3& b, const 
   if (st.kernel == Kernel::Double) return ++st.stats.calls, naive_sign(st, det);
   const double permanent =
       (std::abs(w.x) * p.magnitudes.x + std::abs(w.y) * p.magnitudes.y) + std::abs(w.z) * p.magnitudes.z;
-  if (certified(det, permanent)) [[likely]] return ++st.stats.calls, sign_of(det);
+  if (certified(det, permanent)) return ++st.stats.calls, sign_of(det);
   return orient3d(a, b, c, x);  // counts the call, and decides
 }
 

@@ -75,8 +75,8 @@ class OnPlaneScope {
 void remember_on_plane(const Apex& a, const Vec3& b, const Vec3& c, const Vec3& x);
 
 // Per-thread counts: predicate calls, how many the static float filter could
-// not certify (they went on to CGAL's predicate, whose interval filter and
-// exact arithmetic decide them), and how many of those were exactly zero.
+// not certify (they went on to exact arithmetic), and how many of those were
+// exactly zero.
 // Exposed so a render can say where its degeneracies are.
 struct PredicateStats {
   std::uint64_t calls = 0;
