@@ -252,6 +252,78 @@ TEST(Predicates, PreparedOrientationAgreesWithOrient3d) {
   EXPECT_EQ(after.filter_failures - before.filter_failures, 1u);  // only orient3d's own
 }
 
+// A plane's side over a box is the greatest of orient3d at the box's eight
+// corners: PlaneTest finds it at one corner, chosen by the rounded normal,
+// and must agree with all eight even where that rounding has a component's
+// sign wrong. Planes through three nearly collinear points (their normal is
+// all rounding error along some axes), boxes that are segments through a
+// point on the plane along one axis (its side is then that component's sign
+// alone), random boxes, and apexes at infinity and far away.
+TEST(Predicates, PlaneTestFindsTheHighestCornerOfABox) {
+  std::mt19937_64 rng(31);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  auto point = [&] { return Vec3(u(rng), u(rng), u(rng)); };
+  auto brute_force = [](const Apex& a, const Vec3& b, const Vec3& c, const Bounds3& box) {
+    Sign highest = Sign::Negative;
+    for (int i = 0; i < 8; ++i) highest = std::max(highest, orient3d(a, b, c, box.corner(i)));
+    return highest;
+  };
+  int wrong_rounded_sign = 0, zeros = 0, positives = 0, negatives = 0;
+  for (int k = 0; k < 30000; ++k) {
+    const int kind = k % 3;
+    const Vec3 p = point(), d = point();
+    // b - a and c - b nearly parallel: c continues a's line through b, off it
+    // by the rounding of its construction only.
+    const Vec3 b = p + d, c = b + d * 3.0;
+    const Apex a = kind == 0 ? Apex(p) : kind == 1 ? Apex::infinite(d) : Apex(p + d * -1e6);
+    const PlaneTest test(a, b, c);
+    if (kind == 0) {
+      // The exact normal (b - a) x (c - a) component by component, against the rounded one's.
+      const PreparedOrientation prepared = prepare_orientation(a, b, c);
+      for (int axis = 0; axis < 3; ++axis) {
+        const int i = (axis + 1) % 3, j = (axis + 2) % 3;
+        const Sign exact = orient2d(p[i], p[j], b[i], b[j], c[i], c[j]);
+        const double m = prepared.minors[axis];
+        wrong_rounded_sign += exact != (m > 0 ? Sign::Positive : m < 0 ? Sign::Negative : Sign::Zero);
+      }
+    }
+    // A segment along one axis through b (on the plane), and a random box.
+    Bounds3 segment;
+    Vec3 lo = b, hi = b;
+    lo[k % 3] -= 0.25;
+    hi[k % 3] += 0.25;
+    segment.extend(lo);
+    segment.extend(hi);
+    Bounds3 random;
+    random.extend(point());
+    random.extend(point());
+    for (const Bounds3& box : {segment, random}) {
+      const Sign expected = brute_force(a, b, c, box);
+      zeros += expected == Sign::Zero;
+      positives += expected == Sign::Positive;
+      negatives += expected == Sign::Negative;
+      ASSERT_EQ(test.highest_side(box), expected) << k;
+    }
+    ASSERT_EQ(test.side(lo), orient3d(a, b, c, lo)) << k;
+  }
+  // The hazard was live: rounded normals with a component's sign wrong.
+  EXPECT_GT(wrong_rounded_sign, 100);
+  EXPECT_GT(negatives, 1000);
+  EXPECT_GT(positives, 1000);
+
+  // Axis-aligned planes: the normal's other components are exactly zero, and
+  // a box touching the plane with a face is on it, not beyond.
+  const PlaneTest floor(Apex(Vec3(0, 0, 0)), Vec3(1, 0, 0), Vec3(0, 1, 0));  // normal +z
+  Bounds3 below, touching;
+  below.extend(Vec3(-1, -1, -2));
+  below.extend(Vec3(1, 1, -1));
+  touching.extend(Vec3(-1, -1, -1));
+  touching.extend(Vec3(1, 1, 0));
+  EXPECT_EQ(floor.highest_side(below), Sign::Negative);
+  EXPECT_EQ(floor.highest_side(touching), Sign::Zero);
+  EXPECT_GT(zeros, 0);
+}
+
 TEST(Predicates, Collinear) {
   EXPECT_TRUE(collinear({0, 0, 0}, {1, 1, 1}, {3, 3, 3}));
   EXPECT_FALSE(collinear({0, 0, 0}, {1, 1, 1}, {3, 3, 3.0000000000001}));

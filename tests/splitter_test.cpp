@@ -165,6 +165,50 @@ TEST(Splitter, FragmentsAreWhatTheApexSees) {
   EXPECT_GT(checked, 45000);
 }
 
+// The candidates a beam's cone query returns hold every triangle the beam
+// sees: splitting against all triangles (exactly) gives no fragment of one it
+// culled, and the split against the candidates alone is the same partition.
+// On the grid, triangles and boxes touch the beam's side and near planes and
+// lie on them; a near plane half the time. The culling is not vacuous.
+TEST(Splitter, CandidatesHoldEveryVisibleTriangle) {
+  std::mt19937_64 rng(77);
+  std::size_t culled = 0, fragments = 0;
+  for (int trial = 0; trial < 600; ++trial) {
+    const bool grid = trial % 2 == 1, prism = trial % 3 == 2;
+    Beam beam = random_beam(rng, grid, prism);
+    if (trial % 4 >= 2) {
+      // A horizontal near plane between the apex and the triangles (y = 0.5 or
+      // on the grid's y = 0.5 row); the beam travels into its positive side.
+      PointPlane near{Apex(Vec3(0, 0.5, 0)), Vec3(1, 0.5, 0), Vec3(0, 0.5, 1)};
+      if (near.side(beam.corners[0] + Vec3(0, -10, 0)) != Sign::Positive) near = near.flipped();
+      beam.near = near;
+    }
+    std::vector<Triangle> tris = random_triangles(rng, grid);
+    // Triangles through the beam's corners and along its sides, to make
+    // contact with its side planes exact.
+    tris.push_back({{beam.corners[0], beam.corners[1], beam.corners[0] + Vec3(0, -1, 0)}});
+    tris.push_back({{beam.corners[1] + Vec3(0.5, 0, 0), beam.corners[2], beam.corners[2] + Vec3(0, -1, 0.5)}});
+    Bvh bvh;
+    bvh.build(tris);
+    std::vector<int> candidates;
+    beam_candidates(tris, bvh, beam, candidates);
+    culled += tris.size() - candidates.size();
+    const SplitResult all = split_beam_exact(tris, all_indices(tris.size()), beam);
+    for (const Fragment& f : all.fragments)
+      ASSERT_TRUE(std::binary_search(candidates.begin(), candidates.end(), f.triangle))
+          << "trial " << trial << ": triangle " << f.triangle << " is seen but was culled";
+    fragments += all.fragments.size();
+    const SplitResult some = split_beam_exact(tris, candidates, beam);
+    ASSERT_EQ(some.fragments.size(), all.fragments.size()) << "trial " << trial;
+    for (std::size_t i = 0; i < some.fragments.size(); ++i) {
+      ASSERT_EQ(some.fragments[i].triangle, all.fragments[i].triangle) << "trial " << trial;
+      ASSERT_EQ(some.fragments[i].polygon.v, all.fragments[i].polygon.v) << "trial " << trial;
+    }
+  }
+  EXPECT_GT(fragments, 1000u);
+  EXPECT_GT(culled, 1000u);
+}
+
 // A square occluder above a floor lit by a point light: the shadow is the
 // occluder's projection and the flux on the floor is the analytic one.
 TEST(Splitter, ExactShadowOfASquare) {

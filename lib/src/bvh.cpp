@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <optional>
 
 namespace frustra {
 namespace {
@@ -245,32 +246,37 @@ void Bvh::query_cone(std::span<const Triangle> triangles, const Apex& apex, cons
     }
   }
   const std::size_t n = section.v.size();
+  // The section's side planes and the near plane, prepared once: a box is
+  // tested at its one corner farthest inside each.
+  std::vector<PlaneTest> sides;
+  sides.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) sides.emplace_back(apex, section.v[i], section.v[(i + 1) % n]);
+  const std::optional<PlaneTest> near_test =
+      near ? std::optional<PlaneTest>(std::in_place, near->a, near->b, near->c) : std::nullopt;
   // The same tests on a triangle's own vertices: a box of a few triangles is a
   // loose fit for a narrow cone.
   auto triangle_outside = [&](const Triangle& t) {
-    if (near && near->side(t.v[0]) != Sign::Positive && near->side(t.v[1]) != Sign::Positive &&
-        near->side(t.v[2]) != Sign::Positive)
+    if (near_test && near_test->side(t.v[0]) != Sign::Positive && near_test->side(t.v[1]) != Sign::Positive &&
+        near_test->side(t.v[2]) != Sign::Positive)
       return true;
     for (int k = 0; k < 3; ++k) {
       if (never_below[k] && t.v[0][k] < o[k] && t.v[1][k] < o[k] && t.v[2][k] < o[k]) return true;
       if (never_above[k] && t.v[0][k] > o[k] && t.v[1][k] > o[k] && t.v[2][k] > o[k]) return true;
     }
-    for (std::size_t i = 0; i < n; ++i) {
-      const Vec3 &a = section.v[i], &b = section.v[(i + 1) % n];
-      if (orient3d(apex, a, b, t.v[0]) == Sign::Negative && orient3d(apex, a, b, t.v[1]) == Sign::Negative &&
-          orient3d(apex, a, b, t.v[2]) == Sign::Negative)
+    for (const PlaneTest& side : sides)
+      if (side.side(t.v[0]) == Sign::Negative && side.side(t.v[1]) == Sign::Negative &&
+          side.side(t.v[2]) == Sign::Negative)
         return true;
-    }
     // And the triangle's own side planes through the apex, the other half of a
     // separating-axis test: a sliver of a beam lies wholly beside triangles
     // that straddle the lines of its long sides, which the test above keeps.
     // The section's cone is in the open half-space away from the third vertex.
     for (int e = 0; e < 3; ++e) {
-      const Vec3 &p = t.v[e], &q = t.v[(e + 1) % 3], &r = t.v[(e + 2) % 3];
-      const Sign inside = orient3d(apex, p, q, r);
+      const PlaneTest edge(apex, t.v[e], t.v[(e + 1) % 3]);
+      const Sign inside = edge.side(t.v[(e + 2) % 3]);
       if (inside == Sign::Zero) continue;  // the triangle is edge-on from the apex
       bool beside = true;
-      for (std::size_t i = 0; i < n && beside; ++i) beside = orient3d(apex, p, q, section.v[i]) == -inside;
+      for (std::size_t i = 0; i < n && beside; ++i) beside = edge.side(section.v[i]) == -inside;
       if (beside) return true;
     }
     return false;
@@ -283,17 +289,8 @@ void Bvh::query_cone(std::span<const Triangle> triangles, const Apex& apex, cons
     bool outside = false;
     for (int k = 0; k < 3 && !outside; ++k)
       outside = (never_below[k] && node.box.hi[k] < o[k]) || (never_above[k] && node.box.lo[k] > o[k]);
-    if (near && !outside) {
-      bool behind = true;
-      for (int c = 0; c < 8 && behind; ++c) behind = near->side(node.box.corner(c)) != Sign::Positive;
-      outside = behind;
-    }
-    for (std::size_t i = 0; i < n && !outside; ++i) {
-      const Vec3 &a = section.v[i], &b = section.v[(i + 1) % n];
-      bool all_neg = true;
-      for (int c = 0; c < 8 && all_neg; ++c) all_neg = orient3d(apex, a, b, node.box.corner(c)) == Sign::Negative;
-      outside = all_neg;
-    }
+    if (near_test && !outside) outside = near_test->highest_side(node.box) != Sign::Positive;
+    for (std::size_t i = 0; i < n && !outside; ++i) outside = sides[i].highest_side(node.box) == Sign::Negative;
     if (outside) continue;
     if (node.count > 0) {
       for (std::uint32_t i = node.first; i < node.first + node.count; ++i)

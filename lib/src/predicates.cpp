@@ -309,6 +309,45 @@ Sign orient3d(const PreparedOrientation& p, const Apex& a, const Vec3& b, const 
   return orient3d(a, b, c, x);  // counts the call, and decides
 }
 
+// A component of the normal prepare_orientation rounds, u_i v_j - u_j v_i
+// with u and v rounded differences (or u = t exact), is within 4 eps of its
+// two products' magnitudes (each carries the rounding of two differences and
+// of itself, the subtraction one more); 5 eps leaves room for the rounding of
+// the magnitude itself.
+constexpr double kMinorBound = 5.0 * kEps;
+
+PlaneTest::PlaneTest(const Apex& a, const Vec3& b, const Vec3& c)
+    : a_(a), b_(b), c_(c), prepared_(prepare_orientation(a, b, c)) {
+  const Vec3 u = a.at_infinity ? a.p : b - a.p, v = c - b;
+  for (int k = 0; k < 3; ++k) {
+    const int i = (k + 1) % 3, j = (k + 2) % 3;
+    const double m = prepared_.minors[k], bound = kMinorBound * prepared_.magnitudes[k];
+    // A difference is zero exactly when its ends are equal: then both of the
+    // component's products are, and it is exactly zero: either corner will do.
+    const bool zero = (u[i] == 0.0 || v[j] == 0.0) && (u[j] == 0.0 || v[i] == 0.0);
+    const bool certain = prepared_.magnitudes[k] > kUnderflowGuard && std::abs(m) > bound;
+    corner_[k] = zero ? Corner::Low : !certain ? Corner::Both : m > 0.0 ? Corner::High : Corner::Low;
+  }
+}
+
+Sign PlaneTest::highest_side(const Bounds3& box) const {
+  Sign highest = Sign::Negative;
+  for (int n = 0; n < 8; ++n) {
+    Vec3 x;
+    bool chosen = true;
+    for (int k = 0; k < 3; ++k) {
+      const bool high = (n >> k) & 1;
+      chosen &= corner_[k] == Corner::Both || high == (corner_[k] == Corner::High);
+      x[k] = high ? box.hi[k] : box.lo[k];
+    }
+    if (!chosen) continue;
+    const Sign s = side(x);
+    if (s == Sign::Positive) return s;
+    if (s == Sign::Zero) highest = s;
+  }
+  return highest;
+}
+
 Sign orient2d(double ax, double ay, double bx, double by, double cx, double cy) {
   ThreadState& st = state;
   ++st.stats.calls;

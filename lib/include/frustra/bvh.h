@@ -40,7 +40,7 @@ class Bvh {
   // Indices of the triangles that may meet the cone from `apex` through
   // the convex polygon `section` (positively oriented, see polygon.h). A box or
   // a triangle is left out only when it is exactly known to miss the cone:
-  // wholly outside one side plane (orient3d on its corners), or beyond an
+  // wholly outside one side plane (exact side tests: PlaneTest), or beyond an
   // axis-aligned plane the cone never crosses (compared on stored coordinates).
   // Conservative: no triangle that touches the cone is missed.
   // With `near`, boxes and triangles wholly on its non-positive side are left

@@ -48,6 +48,29 @@ PreparedOrientation prepare_orientation(const Apex& a, const Vec3& b, const Vec3
 Sign orient3d(const PreparedOrientation& prepared, const Apex& a, const Vec3& b, const Vec3& c,
               const Vec3& x);
 
+// One plane's side tests, for points and for axis-aligned boxes, on its
+// prepared orientation. A box's side is the sign of orient3d(a, b, c, x) at
+// the point x of the box where it is greatest (Negative: all of the box is on
+// the negative side; not Positive: none of it is on the positive side). The
+// orientation is affine in x, so it is greatest at the corner that is high
+// along the axes where the plane's normal points up and low where it points
+// down: one side test per box instead of eight. Where the rounded normal
+// leaves the sign of a component in doubt, both corners along that axis are
+// tested, so the answer is exact whatever the rounding.
+class PlaneTest {
+ public:
+  PlaneTest(const Apex& a, const Vec3& b, const Vec3& c);
+  Sign side(const Vec3& x) const { return orient3d(prepared_, a_, b_, c_, x); }
+  Sign highest_side(const Bounds3& box) const;
+
+ private:
+  enum class Corner : std::uint8_t { Low, High, Both };
+  Apex a_;
+  Vec3 b_, c_;
+  PreparedOrientation prepared_;
+  Corner corner_[3];
+};
+
 // Orientation of (a, b, c) in the plane, on the coordinates (u, v) = (axis0, axis1).
 Sign orient2d(double ax, double ay, double bx, double by, double cx, double cy);
 
