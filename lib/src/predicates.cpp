@@ -326,26 +326,24 @@ PlaneTest::PlaneTest(const Apex& a, const Vec3& b, const Vec3& c)
     // component's products are, and it is exactly zero: either corner will do.
     const bool zero = (u[i] == 0.0 || v[j] == 0.0) && (u[j] == 0.0 || v[i] == 0.0);
     const bool certain = prepared_.magnitudes[k] > kUnderflowGuard && std::abs(m) > bound;
-    corner_[k] = zero ? Corner::Low : !certain ? Corner::Both : m > 0.0 ? Corner::High : Corner::Low;
+    if (zero) continue;
+    if (!certain) doubt_ |= 1u << k;
+    else if (m > 0.0) high_ |= 1u << k;
   }
 }
 
 Sign PlaneTest::highest_side(const Bounds3& box) const {
   Sign highest = Sign::Negative;
-  for (int n = 0; n < 8; ++n) {
-    Vec3 x;
-    bool chosen = true;
-    for (int k = 0; k < 3; ++k) {
-      const bool high = (n >> k) & 1;
-      chosen &= corner_[k] == Corner::Both || high == (corner_[k] == Corner::High);
-      x[k] = high ? box.hi[k] : box.lo[k];
-    }
-    if (!chosen) continue;
+  // The greatest corner with every subset of the axes in doubt flipped, the
+  // empty one last (usually the only one).
+  for (unsigned flip = doubt_;; flip = (flip - 1) & doubt_) {
+    const unsigned bits = high_ ^ flip;
+    const Vec3 x(bits & 1u ? box.hi.x : box.lo.x, bits & 2u ? box.hi.y : box.lo.y, bits & 4u ? box.hi.z : box.lo.z);
     const Sign s = side(x);
     if (s == Sign::Positive) return s;
     if (s == Sign::Zero) highest = s;
+    if (flip == 0) return highest;
   }
-  return highest;
 }
 
 Sign orient2d(double ax, double ay, double bx, double by, double cx, double cy) {

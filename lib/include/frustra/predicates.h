@@ -64,11 +64,11 @@ class PlaneTest {
   Sign highest_side(const Bounds3& box) const;
 
  private:
-  enum class Corner : std::uint8_t { Low, High, Both };
   Apex a_;
   Vec3 b_, c_;
   PreparedOrientation prepared_;
-  Corner corner_[3];
+  std::uint8_t high_ = 0;   // bit k: the greatest corner is high along axis k
+  std::uint8_t doubt_ = 0;  // bit k: the normal's sign along k is in doubt
 };
 
 // Orientation of (a, b, c) in the plane, on the coordinates (u, v) = (axis0, axis1).
