@@ -36,15 +36,20 @@ for b in runs:
     if m:
         # A render's time: one light pass (the median of its repetitions) and the camera pass.
         med[(m[1], int(m[2]), int(m[3]))] = (b["light_s"] + b["camera_s"], b["light_s"], b["camera_s"], b["fragments"])
+def light(x):  # passes of a few milliseconds need the fourth digit
+    return "%.3f" % x if x >= 0.01 else "%.4f" % x
 print("| scene | fragments | filtered, 1 thread | filtered, 2 threads | speed-up 1 -> 2 | double, 1 thread "
       "| double, 2 threads | filtered / double, light pass (1, 2 threads) | filtered / double, whole (1, 2 threads) |")
 print("|---|---|---|---|---|---|---|---|---|")
-for scene in dict.fromkeys(k[0] for k in med):
+order = ["default", "pool_caustics", "prism_spectrum", "mirror_corridor", "shadows_room", "glass_sphere", "mirror_shadow"]
+for scene in sorted(dict.fromkeys(k[0] for k in med), key=lambda s: order.index(s) if s in order else len(order)):
     f1, f2, d1, d2 = (med.get((scene, k, t)) for k, t in ((1, 1), (1, 2), (0, 1), (0, 2)))
     if not (f1 and f2 and d1 and d2):
         continue
-    print("| %s | %d | %.2f s (light %.3f) | %.2f s (light %.3f) | %.2fx (light %.2fx) | %.2f s (light %.3f) "
-          "| %.2f s (light %.3f) | %.2fx, %.2fx | %.2fx, %.2fx |"
-          % (scene, f2[3], f1[0], f1[1], f2[0], f2[1], f1[0] / f2[0], f1[1] / f2[1], d1[0], d1[1], d2[0], d2[1],
-             f1[1] / d1[1], f2[1] / d2[1], f1[0] / d1[0], f2[0] / d2[0]))
+    # A pass under a millisecond is mostly fixed costs and the exact stage's share of a few thousand calls.
+    short = " (a pass under 1 ms)" if d1[1] < 1e-3 else ""
+    print("| %s | %d | %.2f s (light %s) | %.2f s (light %s) | %.2fx (light %.2fx) | %.2f s (light %s) "
+          "| %.2f s (light %s) | %.2fx, %.2fx%s | %.2fx, %.2fx |"
+          % (scene, f2[3], f1[0], light(f1[1]), f2[0], light(f2[1]), f1[0] / f2[0], f1[1] / f2[1], d1[0],
+             light(d1[1]), d2[0], light(d2[1]), f1[1] / d1[1], f2[1] / d2[1], short, f1[0] / d1[0], f2[0] / d2[0]))
 PY
