@@ -18,6 +18,7 @@
 #include <cmath>
 #include <chrono>
 #include <functional>
+#include <iterator>
 #include <mutex>
 #include <stdexcept>
 
@@ -33,8 +34,13 @@ struct BeamResult {
   LedgerEntry ledger;
   TraceStats stats;
 
+  // Takes `o`'s footprints and frees its buffer at once: the results of a
+  // tree are combined up it, and must not be held twice on the way.
   void append(BeamResult&& o) {
-    for (Footprint& f : o.footprints) footprints.push_back(std::move(f));
+    if (footprints.empty() && footprints.capacity() < o.footprints.size()) footprints.swap(o.footprints);
+    else footprints.insert(footprints.end(), std::make_move_iterator(o.footprints.begin()),
+                           std::make_move_iterator(o.footprints.end()));
+    std::vector<Footprint>().swap(o.footprints);
     ledger += o.ledger;
     stats.beams += o.stats.beams;
     stats.subdivided += o.stats.subdivided;
@@ -50,6 +56,15 @@ struct BeamResult {
     stats.predicate_calls += o.stats.predicate_calls;
     stats.filter_failures += o.stats.filter_failures;
     stats.predicate_zeros += o.stats.predicate_zeros;
+  }
+
+  // Appends every part, room for them made first (the pages of a large buffer
+  // are only taken as it fills, while each part's are freed).
+  void append(std::vector<BeamResult>& parts) {
+    std::size_t n = footprints.size();
+    for (const BeamResult& p : parts) n += p.footprints.size();
+    footprints.reserve(n);
+    for (BeamResult& p : parts) append(std::move(p));
   }
 };
 
@@ -154,7 +169,7 @@ class LightPass {
       tbb::parallel_for(std::size_t(0), children.size(),
                         [&](std::size_t i) { parts[i] = process(children[i], candidates.size()); });
       out.stats.subdivided = 1;
-      for (BeamResult& p : parts) out.append(std::move(p));
+      out.append(parts);
       return out;
     }
     std::vector<Beam> reflected;  // every child beam: reflected and refracted
@@ -163,7 +178,7 @@ class LightPass {
     if (!reflected.empty()) {
       std::vector<BeamResult> parts(reflected.size());
       tbb::parallel_for(std::size_t(0), reflected.size(), [&](std::size_t i) { parts[i] = process(reflected[i]); });
-      for (BeamResult& p : parts) out.append(std::move(p));
+      out.append(parts);
     }
     return out;
   }
@@ -703,6 +718,9 @@ LightTransport trace_lights(const Scene& scene, const TraceOptions& options) {
                     [&](std::size_t i) { results[i] = pass.process(beams[i]); });
 
   BeamResult all;
+  std::size_t footprints = 0;
+  for (const BeamResult& r : results) footprints += r.footprints.size();
+  all.footprints.reserve(footprints);
   for (std::size_t i = 0; i < beams.size(); ++i) {
     LedgerEntry& entry = out.ledger.lights[beams[i].light];
     const Spectrum emitted = entry.emitted;
