@@ -28,7 +28,7 @@ json=out/showcase.json
 python3 - "$json" <<'PY'
 import json, re, sys
 runs = json.load(open(sys.argv[1]))["benchmarks"]
-med = {}
+med, family = {}, {}
 for b in runs:
     if b.get("aggregate_name") != "median":
         continue
@@ -36,13 +36,13 @@ for b in runs:
     if m:
         # A render's time: one light pass (the median of its repetitions) and the camera pass.
         med[(m[1], int(m[2]), int(m[3]))] = (b["light_s"] + b["camera_s"], b["light_s"], b["camera_s"], b["fragments"])
+        family[m[1]] = b["family_index"]  # frustra_bench's order, which interleaving shuffles in the file
 def light(x):  # passes of a few milliseconds need the fourth digit
     return "%.3f" % x if x >= 0.01 else "%.4f" % x
 print("| scene | fragments | filtered, 1 thread | filtered, 2 threads | speed-up 1 -> 2 | double, 1 thread "
       "| double, 2 threads | filtered / double, light pass (1, 2 threads) | filtered / double, whole (1, 2 threads) |")
 print("|---|---|---|---|---|---|---|---|---|")
-order = ["default", "pool_caustics", "prism_spectrum", "mirror_corridor", "shadows_room", "glass_sphere", "mirror_shadow"]
-for scene in sorted(dict.fromkeys(k[0] for k in med), key=lambda s: order.index(s) if s in order else len(order)):
+for scene in sorted(family, key=family.get):
     f1, f2, d1, d2 = (med.get((scene, k, t)) for k, t in ((1, 1), (1, 2), (0, 1), (0, 2)))
     if not (f1 and f2 and d1 and d2):
         continue

@@ -272,11 +272,12 @@ void Bvh::query_cone(std::span<const Triangle> triangles, const Apex& apex, cons
     // that straddle the lines of its long sides, which the test above keeps.
     // The section's cone is in the open half-space away from the third vertex.
     for (int e = 0; e < 3; ++e) {
-      const PlaneTest edge(apex, t.v[e], t.v[(e + 1) % 3]);
-      const Sign inside = edge.side(t.v[(e + 2) % 3]);
+      const Vec3 &p = t.v[e], &q = t.v[(e + 1) % 3];
+      const PreparedOrientation edge = prepare_orientation(apex, p, q);  // points only: no box tests
+      const Sign inside = orient3d(edge, apex, p, q, t.v[(e + 2) % 3]);
       if (inside == Sign::Zero) continue;  // the triangle is edge-on from the apex
       bool beside = true;
-      for (std::size_t i = 0; i < n && beside; ++i) beside = edge.side(section.v[i]) == -inside;
+      for (std::size_t i = 0; i < n && beside; ++i) beside = orient3d(edge, apex, p, q, section.v[i]) == -inside;
       if (beside) return true;
     }
     return false;
