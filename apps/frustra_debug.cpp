@@ -365,7 +365,7 @@ int main(int argc, char** argv) {
       std::set<std::string> ids;
       if (hit)
         for (std::uint32_t i : index.lighting(hit.triangle, ray.origin + ray.dir * hit.t, hit.front))
-          ids.insert(t.footprints[i].beam);
+          ids.emplace(t.footprints[i].beam);
       std::cerr << "pixel " << x << "," << y << ": "
                 << (hit ? "triangle " + std::to_string(hit.triangle) : std::string("no surface")) << ", lit by "
                 << ids.size() << " beams\n";

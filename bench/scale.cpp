@@ -8,14 +8,17 @@
 //
 // Printed per size: triangles, beams split, fragments, footprints, light and
 // camera pass wall times, the time per fragment, peak RSS, and how that peak
-// divides into the scene (triangles and BVH), the output (footprints and the
-// camera's index over them) and the rest; and the peak when the light pass
-// has ended, with its rest (beyond the scene and the footprints) and what the
-// allocator has handed out for it and not had back (the footprints with the
-// allocator's headers; the rest is memory it keeps for reuse). Growth
-// columns compare each row with the first. The cost follows the fragments when
-// the time per fragment stays flat; the light pass's memory is bounded by the
-// tree's depth, not its width, when its rest stays flat while the output grows.
+// divides into the program's own (before the scene), the scene (its live
+// bytes: triangles and BVH), the output (the
+// footprints and the camera's index over them, by their buffers' sizes) and
+// the rest (the camera pass's working memory, the allocator's free memory,
+// the program); and the peak when the light pass has ended, with its rest
+// (beyond the scene and the footprints) and what the allocator has handed out
+// for it and not had back then (the footprints, if nothing else is left).
+// Growth columns compare each row with the first. The cost follows the
+// fragments when the time per fragment stays flat; the light pass's memory is
+// bounded by the tree's depth, not its width, when its rest stays flat while
+// the output grows.
 #include "frustra/renderer.h"
 #include "frustra/tracer.h"
 #include "support/scene_builder.h"
@@ -80,28 +83,6 @@ Scene pool(int n) {
   return s;
 }
 
-// Bytes held by the footprints, and by the camera's index over them (an
-// estimate from sizes and capacities; the allocator's own overhead is not
-// counted).
-std::size_t bytes(const ConvexPolygon& p) { return sizeof(p) + p.v.capacity() * sizeof(Vec3); }
-std::size_t footprint_bytes(const std::vector<Footprint>& footprints) {
-  std::size_t b = footprints.capacity() * sizeof(Footprint);
-  for (const Footprint& f : footprints) {
-    b += f.beam.capacity() + bytes(f.beam_section) - sizeof(ConvexPolygon);
-    for (const ConvexPolygon& p : f.pieces) b += bytes(p);
-  }
-  return b;
-}
-std::size_t index_bytes(const std::vector<Footprint>& footprints) {
-  std::size_t b = 0;
-  for (const Footprint& f : footprints) {
-    std::size_t edges = f.beam_section.v.size();
-    for (const ConvexPolygon& p : f.pieces) edges += p.v.size();
-    b += edges * sizeof(PreparedOrientation) + sizeof(Bounds3) + sizeof(std::size_t) + 2 * sizeof(std::uint32_t);
-  }
-  return b;
-}
-
 long peak_rss_kib() {
   std::ifstream status("/proc/self/status");
   for (std::string line; std::getline(status, line);)
@@ -119,7 +100,7 @@ double allocated_bytes() {
 
 struct Row {
   double triangles = 0, beams = 0, fragments = 0, footprints = 0, light_s = 0, camera_s = 0;
-  double peak_mib = 0, scene_mib = 0, output_mib = 0;
+  double peak_mib = 0, program_mib = 0, scene_mib = 0, output_mib = 0;
   double light_peak_mib = 0, footprints_mib = 0;  // after the light pass, and what it output
   double light_allocated_mib = 0;  // allocated when it has ended, beyond the scene
 };
@@ -127,9 +108,12 @@ struct Row {
 // In the child: one size, one line of numbers on `fd`.
 void run(int n, int width, int spp, int edge_spp, int threads, int fd) {
   using clock = std::chrono::steady_clock;
-  const long before = peak_rss_kib();
+  // The program's own memory (code, libraries, TBB) before the scene; the
+  // scene's live bytes (its build's temporaries are freed, and reused).
+  const double program_mib = peak_rss_kib() / 1024.0;
+  const double before = allocated_bytes();
   const Scene scene = pool(n);
-  const double scene_bytes = std::max(0.0, (peak_rss_kib() - before) * 1024.0);
+  const double scene_bytes = allocated_bytes() - before;
   TraceOptions trace;
   trace.threads = threads;
   const double scene_allocated = allocated_bytes();
@@ -147,15 +131,15 @@ void run(int n, int width, int spp, int edge_spp, int threads, int fd) {
   render.threads = threads;
   const Film film = render_camera(scene, index, render);
   const double camera_s = std::chrono::duration<double>(clock::now() - t0).count();
-  const double footprints = double(footprint_bytes(t.footprints));
+  const double footprints = double(t.footprints.bytes());
   const Row r{double(scene.triangles.size()), double(t.stats.beams), double(t.stats.fragments),
-              double(t.footprints.size()), light_s, camera_s, peak_rss_kib() / 1024.0, mib(scene_bytes),
-              mib(footprints + double(index_bytes(t.footprints))), light_peak_mib, mib(footprints),
+              double(t.footprints.size()), light_s, camera_s, peak_rss_kib() / 1024.0, program_mib, mib(scene_bytes),
+              mib(footprints + double(index.bytes())), light_peak_mib, mib(footprints),
               mib(light_allocated)};
   char line[512];
-  const int len = std::snprintf(line, sizeof line, "%.0f %.0f %.0f %.0f %.6f %.6f %.3f %.3f %.3f %.3f %.3f %.3f %.9g\n",
+  const int len = std::snprintf(line, sizeof line, "%.0f %.0f %.0f %.0f %.6f %.6f %.3f %.3f %.3f %.3f %.3f %.3f %.3f %.9g\n",
                                 r.triangles, r.beams, r.fragments, r.footprints, r.light_s, r.camera_s, r.peak_mib,
-                                r.scene_mib, r.output_mib, r.light_peak_mib, r.footprints_mib, r.light_allocated_mib,
+                                r.program_mib, r.scene_mib, r.output_mib, r.light_peak_mib, r.footprints_mib, r.light_allocated_mib,
                                 double(film.at(width / 2, film.height / 2).x));
   if (write(fd, line, std::size_t(len)) != len) _exit(3);
 }
@@ -178,9 +162,9 @@ int main(int argc, char** argv) {
 
   std::vector<Row> rows;
   std::printf("| triangles | beams split | fragments | footprints | light pass | camera pass | per fragment | "
-              "peak RSS | scene | output | rest | after the light pass: peak, its rest, allocated | "
+              "peak RSS | program | scene | output | rest | after the light pass: peak, its rest, allocated | "
               "growth: triangles, fragments, time |\n"
-              "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const int size : sizes) {
     const int n = std::max(1, int(std::lround(std::sqrt(size / 2.0))));
     int fds[2];
@@ -203,18 +187,18 @@ int main(int argc, char** argv) {
     std::istringstream in(text);
     if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 ||
         !(in >> r.triangles >> r.beams >> r.fragments >> r.footprints >> r.light_s >> r.camera_s >> r.peak_mib >>
-          r.scene_mib >> r.output_mib >> r.light_peak_mib >> r.footprints_mib >> r.light_allocated_mib >> centre)) {
+          r.program_mib >> r.scene_mib >> r.output_mib >> r.light_peak_mib >> r.footprints_mib >> r.light_allocated_mib >> centre)) {
       std::fprintf(stderr, "frustra-scale: error: the run with %d triangles failed (status %d)\n", size, status);
       return 1;
     }
     rows.push_back(r);
     const Row& f = rows.front();
     const double total = r.light_s + r.camera_s;
-    std::printf("| %.0f | %.0f | %.0f | %.0f | %.2f s | %.2f s | %.2f us | %.0f MiB | %.0f MiB | %.0f MiB | %.0f MiB | "
+    std::printf("| %.0f | %.0f | %.0f | %.0f | %.2f s | %.2f s | %.2f us | %.0f MiB | %.0f MiB | %.0f MiB | %.0f MiB | %.0f MiB | "
                 "%.0f MiB, %.0f MiB, %.0f MiB | %.1fx, %.1fx, %.1fx |\n",
                 r.triangles, r.beams, r.fragments, r.footprints, r.light_s, r.camera_s, 1e6 * total / r.fragments,
-                r.peak_mib, r.scene_mib, r.output_mib, r.peak_mib - r.scene_mib - r.output_mib, r.light_peak_mib,
-                r.light_peak_mib - r.scene_mib - r.footprints_mib, r.light_allocated_mib, r.triangles / f.triangles,
+                r.peak_mib, r.program_mib, r.scene_mib, r.output_mib, r.peak_mib - r.program_mib - r.scene_mib - r.output_mib,
+                r.light_peak_mib, r.light_peak_mib - r.program_mib - r.scene_mib - r.footprints_mib, r.light_allocated_mib, r.triangles / f.triangles,
                 r.fragments / f.fragments, total / (f.light_s + f.camera_s));
     std::fflush(stdout);
   }

@@ -4,6 +4,7 @@ include(GoogleTest)
 add_executable(frustra_tests
   predicates_test.cpp
   polygon_test.cpp
+  footprints_test.cpp
   splitter_test.cpp
   lights_test.cpp
   loader_test.cpp

@@ -68,7 +68,7 @@ TEST(Directional, ExactParallelShadow) {
   double floor_flux = 0.0, occluder_flux = 0.0, leaked = 0.0;
   for (const Footprint& f : t.footprints) {
     ASSERT_TRUE(f.apex.at_infinity);
-    for (const ConvexPolygon& p : f.pieces) {
+    for (const PolygonView p : f.pieces) {
       (f.triangle < 2 ? floor_flux : occluder_flux) += E * cos_t * area(p);
       if (f.triangle >= 2) continue;
       // Lit floor pieces lie outside the shadow square (the occluder moved
@@ -164,7 +164,7 @@ TEST(Directional, RightAnglePrismReflectsTotally) {
   double floor = 0.0, wall = 0.0;
   for (const Footprint& f : t.footprints) {
     const Vec3 n = glm::normalize(s.triangles[f.triangle].normal());
-    for (const ConvexPolygon& p : f.pieces) {
+    for (const PolygonView p : f.pieces) {
       const double flux = f.intensity.x * std::abs(glm::dot(n, f.apex.p)) * area(p);
       (f.triangle < 2 ? floor : wall) += flux;
       if (f.triangle < 2) {

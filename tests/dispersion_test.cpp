@@ -68,7 +68,7 @@ TEST(Dispersion, IorFollowsTheExtensionsFormula) {
 }
 
 // Area-weighted centroid and area of convex polygons.
-void accumulate(const ConvexPolygon& p, Vec3& moment, double& total) {
+void accumulate(PolygonView p, Vec3& moment, double& total) {
   for (std::size_t i = 1; i + 1 < p.v.size(); ++i) {
     const double a = 0.5 * glm::length(glm::cross(p.v[i] - p.v[0], p.v[i + 1] - p.v[0]));
     moment += (p.v[0] + p.v[i] + p.v[i + 1]) * (a / 3.0);
@@ -128,7 +128,7 @@ TEST(Dispersion, PrismSendsEachBandWhereSnellsLawDoes) {
     for (const Footprint& f : t.footprints)
       if (f.triangle <= 1 && f.apex == main->apex &&
           std::abs(f.intensity[band.channel] - best) <= 1e-9 * best)
-        for (const ConvexPolygon& p : f.pieces) accumulate(p, moment, total);
+        for (const PolygonView p : f.pieces) accumulate(p, moment, total);
     ASSERT_GT(total, 0.0);
     const Vec3 landed = moment / total;
     EXPECT_LE(glm::distance(landed, vec(ray["screen_hit"])), 2e-3) << band.key;

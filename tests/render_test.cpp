@@ -130,6 +130,11 @@ TEST(Render, SameBitsOnAnyThreadCountThroughGlass) {
     for (std::size_t i = 0; i < runs[0].footprints.size(); ++i) {
       ASSERT_EQ(runs[k].footprints[i].beam, runs[0].footprints[i].beam);
       ASSERT_EQ(runs[k].footprints[i].intensity, runs[0].footprints[i].intensity);
+      // Stored in whichever thread's arena booked them, read back alike.
+      const PolygonList &pk = runs[k].footprints[i].pieces, &p0 = runs[0].footprints[i].pieces;
+      ASSERT_EQ(pk.size(), p0.size());
+      for (std::size_t j = 0; j < p0.size(); ++j)
+        ASSERT_TRUE(std::equal(pk[j].v.begin(), pk[j].v.end(), p0[j].v.begin(), p0[j].v.end())) << i << " " << j;
     }
     EXPECT_EQ(films[k].pixels, films[0].pixels);
   }

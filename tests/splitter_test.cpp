@@ -227,7 +227,7 @@ TEST(Splitter, ExactShadowOfASquare) {
   double floor_flux = 0.0, occluder_flux = 0.0;
   int corners_found = 0;
   for (const Footprint& f : t.footprints) {
-    for (const ConvexPolygon& p : f.pieces) {
+    for (const PolygonView p : f.pieces) {
       const double flux = 5.0 * solid_angle(p, f.apex.p);
       if (f.triangle < 2) {
         floor_flux += flux;

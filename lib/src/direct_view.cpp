@@ -195,7 +195,8 @@ class TileView {
     for (const FootprintIndex::PieceRef& ref : pieces_) {
       const Footprint& fp = footprints_.footprints()[ref.footprint];
       // The piece cut to the fragment's cone: the part of it the eye sees here.
-      ConvexPolygon part = fp.pieces[ref.piece];
+      const PolygonView piece = fp.pieces[ref.piece];
+      ConvexPolygon part{{piece.v.begin(), piece.v.end()}};
       const std::size_t k_count = f.polygon.v.size();
       for (std::size_t k = 0; k < k_count && !part.empty(); ++k)
         part = clip(part, {eye, f.polygon.v[k], f.polygon.v[(k + 1) % k_count]});

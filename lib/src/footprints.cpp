@@ -7,6 +7,9 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <memory>
+#include <new>
+#include <type_traits>
 
 namespace frustra {
 namespace {
@@ -71,12 +74,94 @@ std::span<const std::uint32_t> FootprintIndex::TriangleIndex::items(int cu, int 
   return std::span(cell_items).subspan(cell_start[c], cell_start[c + 1] - cell_start[c]);
 }
 
-FootprintIndex::FootprintIndex(const std::vector<Footprint>& footprints,
+const Footprint& FootprintArena::add(const Footprint& record, std::string_view beam, PolygonView section,
+                                     const PointPlane* medium_entry, std::span<const ConvexPolygon> pieces) {
+  static_assert(std::is_trivially_destructible_v<Footprint> && std::is_trivially_destructible_v<PointPlane>,
+                "an arena frees its blocks without running destructors");
+  static_assert(alignof(Footprint) % alignof(PointPlane) == 0 && alignof(Footprint) % alignof(Vec3) == 0);
+  // One stretch: the record, the medium entry, the vertices (the section's,
+  // then the pieces'), the pieces' ends, the id. Each part's size keeps the
+  // next one aligned; the whole is rounded up to keep the next record so.
+  std::size_t vertices = section.v.size();
+  for (const ConvexPolygon& p : pieces) vertices += p.v.size();
+  const std::size_t medium_bytes = medium_entry ? sizeof(PointPlane) : 0;
+  const std::size_t head = sizeof(Footprint) + medium_bytes + vertices * sizeof(Vec3);
+  const std::size_t unrounded = head + pieces.size() * sizeof(std::uint32_t) + beam.size();
+  const std::size_t bytes = (unrounded + alignof(Footprint) - 1) / alignof(Footprint) * alignof(Footprint);
+  std::byte* at = take(bytes);
+
+  Footprint* f = new (at) Footprint(record);
+  std::byte* cursor = at + sizeof(Footprint);
+  f->medium_entry = nullptr;
+  if (medium_entry) {
+    f->medium_entry = new (cursor) PointPlane(*medium_entry);
+    cursor += sizeof(PointPlane);
+  }
+  Vec3* v = reinterpret_cast<Vec3*>(cursor);
+  std::uninitialized_copy(section.v.begin(), section.v.end(), v);
+  f->beam_section = {std::span<const Vec3>(v, section.v.size())};
+  Vec3* piece_vertices = v + section.v.size();
+  std::uint32_t* ends = reinterpret_cast<std::uint32_t*>(at + head);
+  std::uint32_t end = 0;
+  for (std::size_t k = 0; k < pieces.size(); ++k) {
+    std::uninitialized_copy(pieces[k].v.begin(), pieces[k].v.end(), piece_vertices + end);
+    end += std::uint32_t(pieces[k].v.size());
+    ends[k] = end;
+  }
+  f->pieces = PolygonList(piece_vertices, ends, std::uint32_t(pieces.size()));
+  char* id = reinterpret_cast<char*>(ends + pieces.size());
+  std::copy(beam.begin(), beam.end(), id);
+  f->beam = std::string_view(id, beam.size());
+  used_total_ += bytes;
+  return *f;
+}
+
+std::byte* FootprintArena::take(std::size_t bytes) {
+  // A footprint too big to share blocks well has one of its own, and the
+  // current block stays open.
+  if (bytes > kLargestBlock / 4) {
+    blocks_.push_back(std::make_unique_for_overwrite<std::byte[]>(bytes));
+    reserved_ += bytes;
+    return blocks_.back().get();
+  }
+  if (bytes > std::size_t(end_ - next_)) {
+    blocks_.push_back(std::make_unique_for_overwrite<std::byte[]>(next_block_));
+    next_ = blocks_.back().get();
+    end_ = next_ + next_block_;
+    reserved_ += next_block_;
+    next_block_ = std::min(2 * next_block_, kLargestBlock);
+  }
+  std::byte* at = next_;
+  next_ += bytes;
+  return at;
+}
+
+std::size_t FootprintList::bytes() const {
+  std::size_t b = items_.capacity() * sizeof(const Footprint*);
+  if (arenas_)
+    for (const FootprintArena& a : *arenas_) b += a.used_bytes();
+  return b;
+}
+
+FootprintIndex::FootprintIndex(const FootprintList& footprints,
                                std::span<const Triangle> triangles)
     : footprints_(&footprints), by_triangle_(triangles.size()) {
+  // Sized first: grown by doubling, the largest buffers would pass through
+  // twice their size and keep up to that.
+  std::size_t pieces = 0, edges = 0;
+  std::vector<std::uint32_t> per_triangle(triangles.size(), 0);
+  for (const Footprint& f : footprints) {
+    pieces += f.pieces.size();
+    edges += f.beam_section.v.size();
+    for (const PolygonView p : f.pieces) edges += p.v.size();
+    per_triangle[f.triangle] += std::uint32_t(f.pieces.size());
+  }
+  pieces_.reserve(pieces);
+  planes_.reserve(edges);
+  for (std::size_t t = 0; t < triangles.size(); ++t) by_triangle_[t].all.reserve(per_triangle[t]);
   section_plane_.reserve(footprints.size());
   signatures_.reserve(footprints.size());
-  auto prepare = [&](const Footprint& f, const ConvexPolygon& poly) {
+  auto prepare = [&](const Footprint& f, PolygonView poly) {
     for (std::size_t k = 0; k < poly.v.size(); ++k)
       planes_.push_back(prepare_orientation(f.apex, poly.v[k], poly.v[(k + 1) % poly.v.size()]));
   };
@@ -124,6 +209,13 @@ FootprintIndex::FootprintIndex(const std::vector<Footprint>& footprints,
     ti.cell_items.resize(count.back());
     for (std::uint32_t p : gridded) each_cell(p, [&](std::size_t c) { ti.cell_items[count[c]++] = p; });
   }
+}
+
+std::size_t FootprintIndex::bytes() const {
+  auto held = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  std::size_t b = held(pieces_) + held(signatures_) + held(planes_) + held(section_plane_) + held(by_triangle_);
+  for (const TriangleIndex& t : by_triangle_) b += held(t.all) + held(t.wide) + held(t.cell_start) + held(t.cell_items);
+  return b;
 }
 
 template <class Visit>

@@ -23,6 +23,17 @@ class OnPlaneMemo {
       generation_ = 1;
     }
   }
+  // Frees the table if an unusually large split grew it beyond kKeptSlots:
+  // that is one split's working memory, and a thread keeps only a table the
+  // size of an ordinary split's for the next.
+  void trim() {
+    if (slots_.size() > kKeptSlots) {
+      std::vector<Slot>().swap(slots_);
+      count_ = 0;
+      generation_ = 1;
+    }
+  }
+  std::size_t bytes() const { return slots_.capacity() * sizeof(Slot); }
   void insert(const Apex& a, const Vec3& b, const Vec3& c, const Vec3& x) {
     if (2 * (count_ + 1) > slots_.size()) grow();  // at most half full
     const Key key = make_key(a, b, c, x);
@@ -55,6 +66,7 @@ class OnPlaneMemo {
     Key key;
     std::uint32_t generation = 0;
   };
+  static constexpr std::size_t kKeptSlots = std::size_t(1) << 14;  // 1.8 MB
   static Key make_key(const Apex& a, const Vec3& b, const Vec3& c, const Vec3& x) {
     return lex_less(c, b) ? Key{a.p, c, b, x, a.at_infinity} : Key{a.p, b, c, x, a.at_infinity};
   }

@@ -8,13 +8,13 @@
 
 namespace frustra {
 
-Bounds3 ConvexPolygon::bounds() const {
+Bounds3 PolygonView::bounds() const {
   Bounds3 b;
   for (const Vec3& p : v) b.extend(p);
   return b;
 }
 
-Vec3 ConvexPolygon::centroid() const {
+Vec3 PolygonView::centroid() const {
   Vec3 c(0.0);
   for (const Vec3& p : v) c += p;
   return v.empty() ? c : c / double(v.size());
@@ -45,7 +45,7 @@ void orient_positive(ConvexPolygon& poly, const Apex& apex) {
 }
 
 namespace {
-Sign edge_side(const ConvexPolygon& poly, std::size_t i, const Apex& apex, const Vec3& x,
+Sign edge_side(PolygonView poly, std::size_t i, const Apex& apex, const Vec3& x,
                const PreparedOrientation* planes) {
   const Vec3& a = poly.v[i];
   const Vec3& b = poly.v[(i + 1) % poly.v.size()];
@@ -53,14 +53,14 @@ Sign edge_side(const ConvexPolygon& poly, std::size_t i, const Apex& apex, const
 }
 }  // namespace
 
-bool cone_contains(const ConvexPolygon& poly, const Apex& apex, const Vec3& x,
+bool cone_contains(PolygonView poly, const Apex& apex, const Vec3& x,
                    const PreparedOrientation* planes) {
   for (std::size_t i = 0; i < poly.v.size(); ++i)
     if (edge_side(poly, i, apex, x, planes) == Sign::Negative) return false;
   return poly.v.size() >= 3;
 }
 
-bool cone_contains_half_open(const ConvexPolygon& poly, const Apex& apex, const Vec3& x,
+bool cone_contains_half_open(PolygonView poly, const Apex& apex, const Vec3& x,
                              const PreparedOrientation* planes) {
   const std::size_t n = poly.v.size();
   for (std::size_t i = 0; i < n; ++i) {
@@ -98,25 +98,25 @@ double solid_angle(const Vec3& apex, const Vec3& a, const Vec3& b, const Vec3& c
   return std::abs(2.0 * std::atan2(num, den));
 }
 
-double solid_angle(const ConvexPolygon& poly, const Vec3& apex) {
+double solid_angle(PolygonView poly, const Vec3& apex) {
   double s = 0.0;
   for (std::size_t i = 1; i + 1 < poly.v.size(); ++i)
     s += solid_angle(apex, poly.v[0], poly.v[i], poly.v[i + 1]);
   return s;
 }
 
-Vec3 vector_area(const ConvexPolygon& poly) {
+Vec3 vector_area(PolygonView poly) {
   Vec3 s(0.0);
   for (std::size_t i = 1; i + 1 < poly.v.size(); ++i)
     s += glm::cross(poly.v[i] - poly.v[0], poly.v[i + 1] - poly.v[0]);
   return 0.5 * s;
 }
 
-double beam_measure(const ConvexPolygon& poly, const Apex& apex) {
+double beam_measure(PolygonView poly, const Apex& apex) {
   if (!apex.at_infinity) return solid_angle(poly, apex.p);
   return std::abs(glm::dot(vector_area(poly), apex.p));
 }
 
-double area(const ConvexPolygon& poly) { return glm::length(vector_area(poly)); }
+double area(PolygonView poly) { return glm::length(vector_area(poly)); }
 
 }  // namespace frustra

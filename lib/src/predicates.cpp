@@ -195,7 +195,10 @@ OnPlaneScope::OnPlaneScope() {
   on_plane_memo.clear();
   state.on_plane = &on_plane_memo;
 }
-OnPlaneScope::~OnPlaneScope() { state.on_plane = nullptr; }
+OnPlaneScope::~OnPlaneScope() {
+  if (state.on_plane) state.on_plane->trim();
+  state.on_plane = nullptr;
+}
 
 void remember_on_plane(const Apex& a, const Vec3& b, const Vec3& c, const Vec3& x) {
   if (state.on_plane) state.on_plane->insert(a, b, c, x);

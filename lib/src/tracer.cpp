@@ -10,6 +10,7 @@
 #include "frustra/ray_field.h"
 #include "frustra/splitter.h"
 
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
@@ -30,17 +31,17 @@ namespace {
 double magnitude(const Spectrum& s) { return std::abs(s.x) + std::abs(s.y) + std::abs(s.z); }
 
 struct BeamResult {
-  std::vector<Footprint> footprints;
+  std::vector<const Footprint*> footprints;  // in the light pass's arenas
   LedgerEntry ledger;
   TraceStats stats;
 
-  // Takes `o`'s footprints and frees its buffer at once: the results of a
-  // tree are combined up it, and must not be held twice on the way.
+  // Takes `o`'s footprints and frees its list at once: the results of a tree
+  // are combined up it, and must not be held twice on the way.
   void append(BeamResult&& o) {
     if (footprints.empty() && footprints.capacity() < o.footprints.size()) footprints.swap(o.footprints);
     else footprints.insert(footprints.end(), std::make_move_iterator(o.footprints.begin()),
                            std::make_move_iterator(o.footprints.end()));
-    std::vector<Footprint>().swap(o.footprints);
+    std::vector<const Footprint*>().swap(o.footprints);
     ledger += o.ledger;
     stats.beams += o.stats.beams;
     stats.subdivided += o.stats.subdivided;
@@ -139,6 +140,15 @@ struct Landing {
   double density = 1.0;
 };
 
+// A footprint while its beam is booked: its pieces arrive fragment by
+// fragment, and it is stored in an arena once the beam is done.
+struct FootprintDraft {
+  Footprint record;  // its views are set when it is stored
+  ConvexPolygon section;
+  std::optional<PointPlane> medium_entry;
+  std::vector<ConvexPolygon> pieces;
+};
+
 // A child's true ray at one of its corners, or nothing when it has none.
 using RayAt = std::function<std::optional<Vec3>(const Vec3&)>;
 
@@ -147,6 +157,13 @@ class LightPass {
   LightPass(const Scene& scene, const TraceOptions& options, std::vector<double> light_flux)
       : scene_(scene), options_(options), light_flux_(std::move(light_flux)) {
     for (double f : light_flux_) total_flux_ += f;
+  }
+
+  // The arenas the footprints lie in, handed over once the pass is done.
+  std::vector<FootprintArena> take_arenas() {
+    std::vector<FootprintArena> out;
+    for (FootprintArena& a : arenas_) out.push_back(std::move(a));
+    return out;
   }
 
   // `parent_candidates`: how many candidates the beam this one was quartered
@@ -412,11 +429,12 @@ class LightPass {
   // Where a fragment's light goes by the material it lands on: absorbed on the
   // back of a one-sided surface, reflected by a mirror, split by glass,
   // deposited on a diffuse surface (as a piece of the beam's footprint on the
-  // triangle, indexed by `current`). `whole` is the fraction of its uncut
-  // fragment that frag is (see admit); `at`, how the beam's light lands on it.
-  // Returns the flux that ended here.
+  // triangle: the last of `drafts` if that is on the same side of it). `whole`
+  // is the fraction of its uncut fragment that frag is (see admit); `at`, how
+  // the beam's light lands on it. Returns the flux that ended here.
   double book_fragment(const Beam& beam, Fragment& frag, const Spectrum& flux, double scale, double whole,
-                       const Landing& at, BeamResult& out, std::vector<Beam>& children, std::size_t& current) {
+                       const Landing& at, BeamResult& out, std::vector<Beam>& children,
+                       std::vector<FootprintDraft>& drafts) {
     const Triangle& tri = scene_.triangles[frag.triangle];
     const Material& mat = scene_.materials[tri.material];
     if (!frag.front && !mat.double_sided && mat.kind != MaterialKind::Glass) {
@@ -445,27 +463,23 @@ class LightPass {
       return ended;
     }
     out.ledger.deposited += flux;
-    if (current == out.footprints.size() || out.footprints[current].triangle != frag.triangle ||
-        out.footprints[current].front != frag.front) {
-      Footprint f;
+    if (drafts.empty() || drafts.back().record.triangle != frag.triangle || drafts.back().record.front != frag.front) {
+      FootprintDraft& d = drafts.emplace_back();
+      Footprint& f = d.record;
       f.triangle = frag.triangle;
       f.light = beam.light;
-      f.beam = beam.id;
       f.front = frag.front;
       f.apex = beam.apex;
-      f.beam_section = at.recut ? *at.frame : beam.base();
       f.density = at.density;
       f.intensity = beam.intensity;
       f.axis = beam.axis;
+      d.section = at.recut ? *at.frame : beam.base();
       if (beam.medium >= 0 && scene_.materials[beam.medium].attenuates()) {
-        f.medium_entry = beam.near;
+        d.medium_entry = beam.near;
         f.extinction = scene_.materials[beam.medium].extinction();
       }
-      current = out.footprints.size();
-      out.footprints.push_back(std::move(f));
     }
-    out.footprints[current].bounds.extend(frag.polygon.bounds());
-    out.footprints[current].pieces.push_back(std::move(frag.polygon));
+    drafts.back().pieces.push_back(std::move(frag.polygon));
     return sum(flux);
   }
 
@@ -476,7 +490,7 @@ class LightPass {
   // pieces small enough that it varies by no more than the tolerance over
   // each. What the medium takes is booked as absorbed.
   double book_in_medium(const Beam& beam, Fragment& frag, const Spectrum& flux, double scale, const Landing& at,
-                        BeamResult& out, std::vector<Beam>& children, std::size_t& current) {
+                        BeamResult& out, std::vector<Beam>& children, std::vector<FootprintDraft>& drafts) {
     const Material& medium = scene_.materials[beam.medium];
     const Spectrum k = medium.extinction();
     std::vector<std::pair<ConvexPolygon, Spectrum>> pieces;
@@ -495,14 +509,14 @@ class LightPass {
     for (int c = 0; c < 3; ++c) left[c] = arrived[c] != 0.0 ? left[c] * flux[c] / arrived[c] : 0.0;
     out.ledger.absorbed += flux - left;
     double ended = sum(flux - left);
-    if (deposits) return ended + book_fragment(beam, frag, left, scale, 1.0, at, out, children, current);
+    if (deposits) return ended + book_fragment(beam, frag, left, scale, 1.0, at, out, children, drafts);
     for (auto& [piece, t] : pieces) {
       Beam tinted = beam;
       tinted.intensity *= t;
       Fragment part{frag.triangle, piece, frag.front, false};
       const double whole = measure(beam, piece) / std::max(measure(beam, frag.polygon), 1e-300);
       ended += book_fragment(tinted, part, flux_through(tinted, piece) * scale, scale, whole, at, out, children,
-                             current);
+                             drafts);
     }
     return ended;
   }
@@ -633,7 +647,7 @@ class LightPass {
       finished += sum(f) * scale;
     }
     // Fragments of one triangle in one beam form one footprint.
-    std::size_t current = out.footprints.size();  // index: push_back moves the vector
+    std::vector<FootprintDraft> drafts;
     for (std::size_t fi = 0; fi < split.fragments.size(); ++fi) {
       Fragment& frag = split.fragments[fi];
       const Spectrum flux = fragment_flux[fi] * scale;
@@ -641,11 +655,15 @@ class LightPass {
       if (frag.polygon.empty()) continue;  // recut to nothing (see land)
       const double cut_scale = scale * at.density;
       if (beam.medium < 0 || !beam.near || !scene_.materials[beam.medium].attenuates()) {
-        finished += book_fragment(beam, frag, flux, cut_scale, 1.0, at, out, reflected, current);
+        finished += book_fragment(beam, frag, flux, cut_scale, 1.0, at, out, reflected, drafts);
         continue;
       }
-      finished += book_in_medium(beam, frag, flux, cut_scale, at, out, reflected, current);
+      finished += book_in_medium(beam, frag, flux, cut_scale, at, out, reflected, drafts);
     }
+    FootprintArena& arena = arenas_.local();
+    for (const FootprintDraft& d : drafts)
+      out.footprints.push_back(&arena.add(d.record, beam.id, d.section, d.medium_entry ? &*d.medium_entry : nullptr,
+                                          d.pieces));
     for (std::size_t i = 0; i < reflected.size(); ++i) {
       reflected[i].id = beam.id + "." + std::to_string(i);
       reflected[i].parent = beam.id;
@@ -659,6 +677,7 @@ class LightPass {
 
   const Scene& scene_;
   const TraceOptions& options_;
+  tbb::enumerable_thread_specific<FootprintArena> arenas_;  // where each thread stores its footprints
   std::vector<double> light_flux_;
   double total_flux_ = 0.0;
   std::atomic<double> done_{0.0};
@@ -730,7 +749,7 @@ LightTransport trace_lights(const Scene& scene, const TraceOptions& options) {
     results[i].ledger = {};
     all.append(std::move(results[i]));
   }
-  out.footprints = std::move(all.footprints);
+  out.footprints = FootprintList(std::move(all.footprints), pass.take_arenas());
   auto warnings = std::move(out.stats.warnings);
   out.stats = all.stats;
   out.stats.warnings = std::move(warnings);

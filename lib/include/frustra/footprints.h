@@ -14,23 +14,25 @@
 #include "frustra/spectrum.h"
 #include "frustra/triangle.h"
 
+#include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <span>
-#include <string>
+#include <string_view>
 #include <vector>
 
 namespace frustra {
 
 struct Scene;
 
+// Read through views: a footprint lies in the storage of the FootprintList that
+// holds it (below), and is valid while that list lives.
 struct Footprint {
   int triangle = -1;
   int light = 0;
-  std::string beam;  // the id of the beam that deposited it (see Beam::id)
   bool front = true;                  // which side of the triangle the light reached
   Apex apex;
-  ConvexPolygon beam_section;         // the beam's corners, for the half-open rule
   Spectrum intensity{0.0};            // W/sr (W/m^2 at infinity) before the falloff
   std::optional<Vec3> axis;           // the spot falloff's axis in the beam's frame
   // For a beam with true rays (ray_field.h), the pieces and the section are
@@ -38,12 +40,90 @@ struct Footprint {
   // area the apex's rays cut out of the triangle's plane over the area the
   // true rays cut out of it. 1 otherwise.
   double density = 1.0;
-  // Inside an attenuating medium: where the beam entered it, and the medium's
-  // extinction, so that Beer-Lambert is applied exactly at each point.
-  std::optional<PointPlane> medium_entry;
+  // Inside an attenuating medium: where the beam entered it (null outside
+  // one), and the medium's extinction, so that Beer-Lambert is applied
+  // exactly at each point.
+  const PointPlane* medium_entry = nullptr;
   Spectrum extinction{0.0};
-  std::vector<ConvexPolygon> pieces;  // convex, on the triangle, inside positive
-  Bounds3 bounds;
+  std::string_view beam;              // the id of the beam that deposited it (see Beam::id)
+  PolygonView beam_section;           // the beam's corners, for the half-open rule
+  PolygonList pieces;                 // convex, on the triangle, inside positive
+};
+
+// Where footprints are written: each one, with its pieces, its section, its
+// medium entry and its beam's id, in one stretch of a block, never moved or
+// freed until the arena (or the list it is handed to) goes. The light pass
+// keeps one per thread. Its output is long-lived and arrives in small pieces
+// between the splits' short-lived buffers: held in allocations of their own,
+// those pinned as much free memory again as the output (a 1M-triangle scene).
+class FootprintArena {
+ public:
+  FootprintArena() = default;
+  FootprintArena(FootprintArena&&) = default;
+  FootprintArena& operator=(FootprintArena&&) = default;
+
+  // A copy of `record` whose views point at copies of the rest, here.
+  const Footprint& add(const Footprint& record, std::string_view beam, PolygonView section,
+                       const PointPlane* medium_entry, std::span<const ConvexPolygon> pieces);
+
+  // Bytes taken from the allocator, and of those, bytes in use.
+  std::size_t reserved_bytes() const { return reserved_; }
+  std::size_t used_bytes() const { return used_total_; }
+
+ private:
+  // Blocks grow from the first size to the largest by doubling; a footprint
+  // bigger than that has a block of its own.
+  static constexpr std::size_t kFirstBlock = std::size_t(64) << 10;
+  static constexpr std::size_t kLargestBlock = std::size_t(4) << 20;
+
+  std::byte* take(std::size_t bytes);
+
+  std::vector<std::unique_ptr<std::byte[]>> blocks_;
+  std::byte* next_ = nullptr;  // free space in the last block: [next_, end_)
+  std::byte* end_ = nullptr;
+  std::size_t next_block_ = kFirstBlock;
+  std::size_t reserved_ = 0, used_total_ = 0;
+};
+
+// The footprints of a light pass, in its order, with the arenas they lie in.
+// Copies share the arenas (footprints are never changed once stored).
+class FootprintList {
+ public:
+  FootprintList() = default;
+  // The footprints `items` (in this order), which lie in `arenas`: the list
+  // takes those over.
+  FootprintList(std::vector<const Footprint*> items, std::vector<FootprintArena> arenas)
+      : items_(std::move(items)),
+        arenas_(std::make_shared<const std::vector<FootprintArena>>(std::move(arenas))) {}
+
+  std::size_t size() const { return items_.size(); }
+  bool empty() const { return items_.empty(); }
+  const Footprint& operator[](std::size_t i) const { return *items_[i]; }
+
+  class iterator {
+   public:
+    using value_type = Footprint;
+    using difference_type = std::ptrdiff_t;
+    iterator() = default;
+    explicit iterator(const Footprint* const* p) : p_(p) {}
+    const Footprint& operator*() const { return **p_; }
+    const Footprint* operator->() const { return *p_; }
+    iterator& operator++() { return ++p_, *this; }
+    iterator operator++(int) { iterator old = *this; ++p_; return old; }
+    bool operator==(const iterator& o) const { return p_ == o.p_; }
+   private:
+    const Footprint* const* p_ = nullptr;
+  };
+  iterator begin() const { return iterator(items_.data()); }
+  iterator end() const { return iterator(items_.data() + items_.size()); }
+
+  // Bytes the footprints take: what they use of their arenas' blocks, and
+  // this list's order.
+  std::size_t bytes() const;
+
+ private:
+  std::vector<const Footprint*> items_;
+  std::shared_ptr<const std::vector<FootprintArena>> arenas_;
 };
 
 // The irradiance footprint `f` brings to its point x (on its pieces), with
@@ -54,7 +134,7 @@ class FootprintIndex {
  public:
   FootprintIndex() = default;
   // Keeps a reference to `footprints`, which must outlive the index.
-  FootprintIndex(const std::vector<Footprint>& footprints, std::span<const Triangle> triangles);
+  FootprintIndex(const FootprintList& footprints, std::span<const Triangle> triangles);
 
   // Irradiance (W/m^2 per band) at point x of triangle `tri`, on its front or
   // back side. A point on the common side of two beams counts in exactly one
@@ -77,7 +157,11 @@ class FootprintIndex {
   };
   void pieces_near(int tri, bool front, const Bounds3& box, std::vector<PieceRef>& out) const;
 
-  const std::vector<Footprint>& footprints() const { return *footprints_; }
+  const FootprintList& footprints() const { return *footprints_; }
+
+  // Bytes the index holds (its buffers' capacities; the allocator's headers
+  // not counted).
+  std::size_t bytes() const;
 
  private:
   template <class Visit>
@@ -111,7 +195,7 @@ class FootprintIndex {
     std::span<const std::uint32_t> items(int cu, int cw) const;
   };
 
-  const std::vector<Footprint>* footprints_ = nullptr;
+  const FootprintList* footprints_ = nullptr;
   std::vector<Piece> pieces_;
   std::vector<std::uint64_t> signatures_;  // per footprint, for irradiance()'s signature
   // Each footprint's edge planes prepared for the camera's many side tests:

@@ -9,6 +9,8 @@
 #include "frustra/math.h"
 #include "frustra/predicates.h"
 
+#include <cstdint>
+#include <span>
 #include <vector>
 
 namespace frustra {
@@ -27,12 +29,62 @@ struct PointPlane {
   PointPlane flipped() const { return {a, c, b}; }
 };
 
-struct ConvexPolygon {
-  std::vector<Vec3> v;
+// A convex polygon's vertices held elsewhere: the pieces of a footprint lie in
+// the light pass's output storage (footprints.h), and are read through this.
+struct PolygonView {
+  std::span<const Vec3> v;
 
   bool empty() const { return v.size() < 3; }
   Bounds3 bounds() const;
   Vec3 centroid() const;
+};
+
+struct ConvexPolygon {
+  std::vector<Vec3> v;
+
+  bool empty() const { return v.size() < 3; }
+  Bounds3 bounds() const { return view().bounds(); }
+  Vec3 centroid() const { return view().centroid(); }
+  PolygonView view() const { return {v}; }
+  operator PolygonView() const { return view(); }
+};
+
+// Polygons stored back to back: their vertices, and where each one's end.
+// A view; the storage is the footprint's.
+class PolygonList {
+ public:
+  PolygonList() = default;
+  PolygonList(const Vec3* vertices, const std::uint32_t* ends, std::uint32_t count)
+      : vertices_(vertices), ends_(ends), count_(count) {}
+
+  std::size_t size() const { return count_; }
+  bool empty() const { return count_ == 0; }
+  PolygonView operator[](std::size_t k) const {
+    const std::uint32_t begin = k == 0 ? 0 : ends_[k - 1];
+    return {std::span(vertices_ + begin, ends_[k] - begin)};
+  }
+
+  class iterator {
+   public:
+    using value_type = PolygonView;
+    using difference_type = std::ptrdiff_t;
+    iterator() = default;
+    iterator(const PolygonList* list, std::size_t k) : list_(list), k_(k) {}
+    PolygonView operator*() const { return (*list_)[k_]; }
+    iterator& operator++() { return ++k_, *this; }
+    iterator operator++(int) { iterator old = *this; ++k_; return old; }
+    bool operator==(const iterator& o) const { return k_ == o.k_; }
+   private:
+    const PolygonList* list_ = nullptr;
+    std::size_t k_ = 0;
+  };
+  iterator begin() const { return {this, 0}; }
+  iterator end() const { return {this, count_}; }
+
+ private:
+  const Vec3* vertices_ = nullptr;
+  const std::uint32_t* ends_ = nullptr;  // ends_[k]: one past the last vertex of polygon k
+  std::uint32_t count_ = 0;
 };
 
 // Splits `poly` by `plane` into the part on the positive side (with the plane's
@@ -64,14 +116,14 @@ void orient_positive(ConvexPolygon& poly, const Apex& apex);
 // Whether the ray from `apex` through x passes through the polygon (positively
 // oriented and strictly convex), boundary included. Exact. `planes`, if given,
 // are the polygon's edge planes (apex, v[i], v[i + 1]) prepared for many tests.
-bool cone_contains(const ConvexPolygon& poly, const Apex& apex, const Vec3& x,
+bool cone_contains(PolygonView poly, const Apex& apex, const Vec3& x,
                    const PreparedOrientation* planes = nullptr);
 
 // The same with a half-open rule, for polygons that tile the directions about
 // `apex` (the sections of beams): a point exactly on a side plane belongs to the
 // polygon that owns that side, and of two polygons sharing a side exactly one
 // does, because the side's vertices come in opposite orders in the two. Exact.
-bool cone_contains_half_open(const ConvexPolygon& poly, const Apex& apex, const Vec3& x,
+bool cone_contains_half_open(PolygonView poly, const Apex& apex, const Vec3& x,
                              const PreparedOrientation* planes = nullptr);
 
 // Cuts a convex polygon into smaller convex pieces that tile it: a polygon
@@ -82,17 +134,17 @@ std::vector<ConvexPolygon> subdivide(const ConvexPolygon& poly);
 
 // Solid angle subtended by the polygon at `apex` (steradians, >= 0), by the
 // formula of Van Oosterom and Strackee (1983) over a fan of triangles.
-double solid_angle(const ConvexPolygon& poly, const Vec3& apex);
+double solid_angle(PolygonView poly, const Vec3& apex);
 double solid_angle(const Vec3& apex, const Vec3& a, const Vec3& b, const Vec3& c);
 
 // The measure of the directions of the beam from `apex` through the polygon:
 // its solid angle for a finite apex, its area across the rays (m^2, the area
 // projected along the travel direction) for an apex at infinity. A beam's flux
 // through the polygon is its intensity per unit of this measure times it.
-double beam_measure(const ConvexPolygon& poly, const Apex& apex);
+double beam_measure(PolygonView poly, const Apex& apex);
 
 // Area of the polygon (m^2), and its vector area (normal to it, by its winding).
-double area(const ConvexPolygon& poly);
-Vec3 vector_area(const ConvexPolygon& poly);
+double area(PolygonView poly);
+Vec3 vector_area(PolygonView poly);
 
 }  // namespace frustra

@@ -105,7 +105,7 @@ struct TraceStats {
 };
 
 struct LightTransport {
-  std::vector<Footprint> footprints;
+  FootprintList footprints;
   Ledger ledger;
   TraceStats stats;
 };

@@ -1,0 +1,140 @@
+// The light pass's output storage: footprints written into arenas and read
+// back through views (footprints.h), and the on-plane memo's release of what
+// a large split grew (on_plane_memo.h).
+#include "frustra/footprints.h"
+#include "on_plane_memo.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace frustra {
+namespace {
+
+// What a footprint was written from, to compare with what is read back.
+struct Written {
+  Footprint record;
+  std::string beam;
+  ConvexPolygon section;
+  std::optional<PointPlane> medium;
+  std::vector<ConvexPolygon> pieces;
+};
+
+Written random_footprint(std::mt19937_64& rng, std::size_t pieces) {
+  std::uniform_real_distribution<double> u(-10.0, 10.0);
+  auto point = [&] { return Vec3(u(rng), u(rng), u(rng)); };
+  Written w;
+  w.record.triangle = int(rng() % 1000);
+  w.record.light = int(rng() % 3);
+  w.record.front = rng() % 2 == 0;
+  w.record.apex = rng() % 2 ? Apex(point()) : Apex::infinite(glm::normalize(point()));
+  w.record.intensity = Spectrum(u(rng), u(rng), u(rng));
+  if (rng() % 2) w.record.axis = point();
+  w.record.density = u(rng);
+  w.record.extinction = Spectrum(u(rng));
+  // Ids from empty to longer than a short string's inline buffer.
+  for (std::size_t k = rng() % 40; k > 0; --k) w.beam += char('0' + rng() % 10);
+  for (std::size_t k = 3 + rng() % 4; k > 0; --k) w.section.v.push_back(point());
+  if (rng() % 2) w.medium = PointPlane{Apex(point()), point(), point()};
+  for (std::size_t p = 0; p < pieces; ++p) {
+    ConvexPolygon poly;
+    for (std::size_t k = 3 + rng() % 6; k > 0; --k) poly.v.push_back(point());
+    w.pieces.push_back(std::move(poly));
+  }
+  return w;
+}
+
+void expect_same(const Written& w, const Footprint& f) {
+  EXPECT_EQ(f.triangle, w.record.triangle);
+  EXPECT_EQ(f.light, w.record.light);
+  EXPECT_EQ(f.front, w.record.front);
+  EXPECT_EQ(f.apex, w.record.apex);
+  EXPECT_EQ(f.intensity, w.record.intensity);
+  EXPECT_EQ(f.axis, w.record.axis);
+  EXPECT_EQ(f.density, w.record.density);
+  EXPECT_EQ(f.extinction, w.record.extinction);
+  EXPECT_EQ(f.beam, w.beam);
+  ASSERT_EQ(f.medium_entry != nullptr, w.medium.has_value());
+  if (w.medium) {
+    EXPECT_EQ(f.medium_entry->a, w.medium->a);
+    EXPECT_EQ(f.medium_entry->b, w.medium->b);
+    EXPECT_EQ(f.medium_entry->c, w.medium->c);
+  }
+  EXPECT_TRUE(std::equal(f.beam_section.v.begin(), f.beam_section.v.end(), w.section.v.begin(), w.section.v.end()));
+  ASSERT_EQ(f.pieces.size(), w.pieces.size());
+  std::size_t k = 0;
+  for (const PolygonView p : f.pieces) {
+    EXPECT_TRUE(std::equal(p.v.begin(), p.v.end(), w.pieces[k].v.begin(), w.pieces[k].v.end())) << "piece " << k;
+    ++k;
+  }
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(&f) % alignof(Footprint), 0u);
+}
+
+// Thousands of footprints of every shape, one with so many pieces that it
+// takes a block of its own: each reads back exactly what was written, after
+// all the others (nothing moves once stored), in lists and their copies.
+TEST(Footprints, ArenaKeepsEveryFootprintAsWritten) {
+  std::mt19937_64 rng(7);
+  std::vector<Written> written;
+  std::vector<const Footprint*> stored;
+  std::vector<FootprintArena> arenas(2);
+  for (int i = 0; i < 6000; ++i) {
+    // Footprint 2500: 40,000 pieces (several MB), bigger than any block.
+    written.push_back(random_footprint(rng, i == 2500 ? 40000 : rng() % 12));
+    const Written& w = written.back();
+    FootprintArena& a = arenas[i % 2];
+    stored.push_back(&a.add(w.record, w.beam, w.section, w.medium ? &*w.medium : nullptr, w.pieces));
+  }
+  std::size_t used = 0, reserved = 0;
+  for (const FootprintArena& a : arenas) {
+    EXPECT_LE(a.used_bytes(), a.reserved_bytes());
+    used += a.used_bytes();
+    reserved += a.reserved_bytes();
+  }
+  // The blocks are filled: what is left unused is at most the open block of
+  // each arena and the tails of the others.
+  EXPECT_LE(reserved, used + used / 50 + 2 * (std::size_t(4) << 20));
+
+  const FootprintList list(stored, std::move(arenas));
+  const FootprintList copy = list;
+  ASSERT_EQ(list.size(), written.size());
+  EXPECT_GE(list.bytes(), used);
+  std::size_t i = 0;
+  for (const Footprint& f : list) {
+    ASSERT_EQ(&f, &copy[i]);  // a copy shares the storage
+    expect_same(written[i], f);
+    if (HasFailure()) FAIL() << "footprint " << i;
+    ++i;
+  }
+}
+
+// The memo freed after a large split still answers correctly: nothing of the
+// old split is found, and new points are.
+TEST(Footprints, OnPlaneMemoTrimmedAfterALargeSplitStartsEmpty) {
+  OnPlaneMemo memo;
+  const Apex a(Vec3(0.0));
+  const Vec3 b(1, 0, 0), c(0, 1, 0);
+  for (int round = 0; round < 3; ++round) {
+    memo.clear();
+    const int n = round == 1 ? 100000 : 50;  // the middle one grows the table past what is kept
+    for (int i = 0; i < n; ++i) memo.insert(a, b, c, Vec3(i, round, 0));
+    for (int i = 0; i < n; ++i) ASSERT_TRUE(memo.contains(a, c, b, Vec3(i, round, 0))) << round << " " << i;
+    ASSERT_FALSE(memo.contains(a, b, c, Vec3(n, round, 0)));
+    const std::size_t grown = memo.bytes();
+    memo.trim();
+    if (round == 1) {
+      EXPECT_GT(grown, std::size_t(8) << 20);
+      EXPECT_EQ(memo.bytes(), 0u);
+    } else {
+      EXPECT_EQ(memo.bytes(), grown);  // an ordinary split's table is kept for the next
+    }
+    memo.clear();
+    for (int i = 0; i < n; i += 97) ASSERT_FALSE(memo.contains(a, b, c, Vec3(i, round, 0))) << round << " " << i;
+  }
+}
+
+}  // namespace
+}  // namespace frustra
