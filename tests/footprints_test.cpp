@@ -98,6 +98,16 @@ TEST(Footprints, ArenaKeepsEveryFootprintAsWritten) {
   // each arena and the tails of the others.
   EXPECT_LE(reserved, used + used / 50 + 2 * (std::size_t(4) << 20));
 
+  // Arenas move with their blocks, the footprints staying where they are;
+  // one moved from is empty, and what it stores next goes to a block of its own.
+  FootprintArena moved = std::move(arenas[1]);
+  EXPECT_EQ(arenas[1].reserved_bytes(), 0u);
+  written.push_back(random_footprint(rng, 3));
+  const Written& w = written.back();
+  stored.push_back(&arenas[1].add(w.record, w.beam, w.section, w.medium ? &*w.medium : nullptr, w.pieces));
+  EXPECT_GT(arenas[1].reserved_bytes(), 0u);
+  arenas.push_back(std::move(moved));
+
   const FootprintList list(stored, std::move(arenas));
   const FootprintList copy = list;
   ASSERT_EQ(list.size(), written.size());

@@ -20,6 +20,7 @@
 #include <optional>
 #include <span>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace frustra {
@@ -59,8 +60,18 @@ struct Footprint {
 class FootprintArena {
  public:
   FootprintArena() = default;
-  FootprintArena(FootprintArena&&) = default;
-  FootprintArena& operator=(FootprintArena&&) = default;
+  // A moved-from arena is empty: its open block went with the blocks.
+  FootprintArena(FootprintArena&& o) noexcept { *this = std::move(o); }
+  FootprintArena& operator=(FootprintArena&& o) noexcept {
+    blocks_ = std::move(o.blocks_);
+    o.blocks_.clear();
+    next_ = std::exchange(o.next_, nullptr);
+    end_ = std::exchange(o.end_, nullptr);
+    next_block_ = std::exchange(o.next_block_, kFirstBlock);
+    reserved_ = std::exchange(o.reserved_, 0);
+    used_total_ = std::exchange(o.used_total_, 0);
+    return *this;
+  }
 
   // A copy of `record` whose views point at copies of the rest, here.
   const Footprint& add(const Footprint& record, std::string_view beam, PolygonView section,
