@@ -9,9 +9,8 @@
 // Printed per size: triangles, beams split, fragments, footprints, light and
 // camera pass wall times, the time per fragment, peak RSS, and how that peak
 // divides into the program's own (before the scene), the scene (its live
-// bytes: triangles and BVH), the output (the
-// footprints and the camera's index over them, by their buffers' sizes) and
-// the rest (the camera pass's working memory, the allocator's free memory,
+// bytes: triangles and BVH), the output (the footprints and the camera's
+// index over them, by their buffers' sizes) and the rest (the camera pass's working memory, the allocator's free memory,
 // the program); and the peak when the light pass has ended, with its rest
 // (beyond the scene and the footprints) and what the allocator has handed out
 // for it and not had back then (the footprints, if nothing else is left).
@@ -137,9 +136,10 @@ void run(int n, int width, int spp, int edge_spp, int threads, int fd) {
               mib(footprints + double(index.bytes())), light_peak_mib, mib(footprints),
               mib(light_allocated)};
   char line[512];
-  const int len = std::snprintf(line, sizeof line, "%.0f %.0f %.0f %.0f %.6f %.6f %.3f %.3f %.3f %.3f %.3f %.3f %.3f %.9g\n",
-                                r.triangles, r.beams, r.fragments, r.footprints, r.light_s, r.camera_s, r.peak_mib,
-                                r.program_mib, r.scene_mib, r.output_mib, r.light_peak_mib, r.footprints_mib, r.light_allocated_mib,
+  const int len = std::snprintf(line, sizeof line,
+                                "%.0f %.0f %.0f %.0f %.6f %.6f %.3f %.3f %.3f %.3f %.3f %.3f %.3f %.9g\n", r.triangles,
+                                r.beams, r.fragments, r.footprints, r.light_s, r.camera_s, r.peak_mib, r.program_mib,
+                                r.scene_mib, r.output_mib, r.light_peak_mib, r.footprints_mib, r.light_allocated_mib,
                                 double(film.at(width / 2, film.height / 2).x));
   if (write(fd, line, std::size_t(len)) != len) _exit(3);
 }
@@ -187,19 +187,22 @@ int main(int argc, char** argv) {
     std::istringstream in(text);
     if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 ||
         !(in >> r.triangles >> r.beams >> r.fragments >> r.footprints >> r.light_s >> r.camera_s >> r.peak_mib >>
-          r.program_mib >> r.scene_mib >> r.output_mib >> r.light_peak_mib >> r.footprints_mib >> r.light_allocated_mib >> centre)) {
+          r.program_mib >> r.scene_mib >> r.output_mib >> r.light_peak_mib >> r.footprints_mib >>
+          r.light_allocated_mib >> centre)) {
       std::fprintf(stderr, "frustra-scale: error: the run with %d triangles failed (status %d)\n", size, status);
       return 1;
     }
     rows.push_back(r);
     const Row& f = rows.front();
     const double total = r.light_s + r.camera_s;
-    std::printf("| %.0f | %.0f | %.0f | %.0f | %.2f s | %.2f s | %.2f us | %.0f MiB | %.0f MiB | %.0f MiB | %.0f MiB | %.0f MiB | "
+    std::printf("| %.0f | %.0f | %.0f | %.0f | %.2f s | %.2f s | %.2f us | %.0f MiB | %.0f MiB | %.0f MiB | "
+                "%.0f MiB | %.0f MiB | "
                 "%.0f MiB, %.0f MiB, %.0f MiB | %.1fx, %.1fx, %.1fx |\n",
                 r.triangles, r.beams, r.fragments, r.footprints, r.light_s, r.camera_s, 1e6 * total / r.fragments,
-                r.peak_mib, r.program_mib, r.scene_mib, r.output_mib, r.peak_mib - r.program_mib - r.scene_mib - r.output_mib,
-                r.light_peak_mib, r.light_peak_mib - r.program_mib - r.scene_mib - r.footprints_mib, r.light_allocated_mib, r.triangles / f.triangles,
-                r.fragments / f.fragments, total / (f.light_s + f.camera_s));
+                r.peak_mib, r.program_mib, r.scene_mib, r.output_mib,
+                r.peak_mib - r.program_mib - r.scene_mib - r.output_mib, r.light_peak_mib,
+                r.light_peak_mib - r.program_mib - r.scene_mib - r.footprints_mib, r.light_allocated_mib,
+                r.triangles / f.triangles, r.fragments / f.fragments, total / (f.light_s + f.camera_s));
     std::fflush(stdout);
   }
   return 0;

@@ -43,10 +43,10 @@ struct ConvexPolygon {
   std::vector<Vec3> v;
 
   bool empty() const { return v.size() < 3; }
-  Bounds3 bounds() const { return view().bounds(); }
-  Vec3 centroid() const { return view().centroid(); }
-  PolygonView view() const { return {v}; }
-  operator PolygonView() const { return view(); }
+  Bounds3 bounds() const { return PolygonView(*this).bounds(); }
+  Vec3 centroid() const { return PolygonView(*this).centroid(); }
+  // The read-only functions below take views; a polygon is one of its own.
+  operator PolygonView() const { return {v}; }
 };
 
 // Polygons stored back to back: their vertices, and where each one's end.
