@@ -121,6 +121,34 @@ TEST(Footprints, ArenaKeepsEveryFootprintAsWritten) {
   }
 }
 
+// A footprint bigger than the block next in line (64 KiB first) but not big
+// enough for a block of its own (over 1 MiB) once overflowed its block: the
+// StainedGlassLamp's floor, one triangle cut into thousands of pieces, was the
+// first footprint of its arena. Every size around the block sizes, first in a
+// fresh arena and after a few small ones, fits in what the arena reserved and
+// reads back as written (ASan sees any overflow in the sanitizer build).
+TEST(Footprints, ArenaHoldsAFootprintBiggerThanItsNextBlock) {
+  std::mt19937_64 rng(11);
+  // Pieces of 3-8 vertices, 24 B each, plus 4 B: about 150 B a piece.
+  for (const std::size_t pieces : {300, 450, 900, 1800, 3500, 6900, 7100, 14000, 30000}) {
+    for (const int small_first : {0, 3}) {
+      FootprintArena arena;
+      std::vector<Written> written;
+      std::vector<const Footprint*> stored;
+      for (int i = 0; i <= small_first; ++i) {
+        written.push_back(random_footprint(rng, i == small_first ? pieces : 2));
+        const Written& w = written.back();
+        stored.push_back(&arena.add(w.record, w.beam, w.section, w.medium ? &*w.medium : nullptr, w.pieces));
+        ASSERT_LE(arena.used_bytes(), arena.reserved_bytes()) << pieces << " pieces after " << i << " small";
+      }
+      for (std::size_t i = 0; i < written.size(); ++i) {
+        expect_same(written[i], *stored[i]);
+        if (HasFailure()) FAIL() << pieces << " pieces, footprint " << i;
+      }
+    }
+  }
+}
+
 // The memo freed after a large split still answers correctly: nothing of the
 // old split is found, and new points are.
 TEST(Footprints, OnPlaneMemoTrimmedAfterALargeSplitStartsEmpty) {

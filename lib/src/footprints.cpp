@@ -125,10 +125,13 @@ std::byte* FootprintArena::take(std::size_t bytes) {
     return blocks_.back().get();
   }
   if (bytes > std::size_t(end_ - next_)) {
-    blocks_.push_back(std::make_unique_for_overwrite<std::byte[]>(next_block_));
+    // While blocks are still small, one footprint may be bigger than the next
+    // block in line: the new block is never smaller than what it must hold.
+    const std::size_t size = std::max(next_block_, bytes);
+    blocks_.push_back(std::make_unique_for_overwrite<std::byte[]>(size));
     next_ = blocks_.back().get();
-    end_ = next_ + next_block_;
-    reserved_ += next_block_;
+    end_ = next_ + size;
+    reserved_ += size;
     next_block_ = std::min(2 * next_block_, kLargestBlock);
   }
   std::byte* at = next_;
