@@ -70,6 +70,54 @@ Scene moved(Scene s) {
   return s;
 }
 
+// A closed mesh standing on a floor and dipping through it, as a user's asset
+// does when a ground plane is put at its lowest point: the StainedGlassLamp's
+// base reached 3e-9 below its floor (shared/repro/sgl_floor_crash). A twisted
+// vase of `segments` x 4 quads with caps, `size` tall, whose bottom ring and cap
+// lie 1e-9 of its size below the floor y = 0 (8 sizes wide, two triangles);
+// all of it one-sided diffuse, lit from above by a point light that sees the
+// whole vase inside the floor's outline. So every watt that reaches the floor's
+// plane lands on the floor or the vase, facing the light, and nothing on a
+// back face: deposited = the floor's solid angle, absorbed = 0.
+struct DippingVase {
+  double size;
+  Vec3 light;  // relative to the size
+  static constexpr int kSegments = 48;
+  static constexpr double kHalfFloor = 4.0;  // in sizes
+  static constexpr double kDip = 1e-9;       // in sizes
+
+  Scene build() const {
+    Scene s;
+    const int white = add_material(s, Spectrum(0.8));
+    const double h = kHalfFloor * size;
+    add_quad(s, {-h, 0, -h}, {-h, 0, h}, {h, 0, h}, {h, 0, -h}, white);
+    const double heights[] = {-kDip, 0.12, 0.4, 0.7, 1.0};
+    const double radii[] = {0.35, 0.42, 0.22, 0.3, 0.18};
+    auto ring_point = [&](int i, int j) {
+      const double a = 2 * kPi * (j + 0.37 * i) / kSegments;  // each ring twisted by a third of a segment
+      return Vec3(radii[i] * std::cos(a), heights[i], radii[i] * std::sin(a)) * size;
+    };
+    for (int i = 0; i + 1 < 5; ++i)
+      for (int j = 0; j < kSegments; ++j) {
+        const Vec3 a = ring_point(i, j), b = ring_point(i, j + 1), c = ring_point(i + 1, j + 1), d = ring_point(i + 1, j);
+        const Vec3 axis(0, 0.5 * (heights[i] + heights[i + 1]) * size, 0);
+        add_outward(s, a, b, c, axis, white);
+        add_outward(s, a, c, d, axis, white);
+      }
+    const Vec3 bottom(0, -kDip * size, 0), top(0, size, 0), middle(0, 0.5 * size, 0);
+    for (int j = 0; j < kSegments; ++j) {
+      add_outward(s, bottom, ring_point(0, j), ring_point(0, j + 1), middle, white);
+      add_outward(s, top, ring_point(4, j), ring_point(4, j + 1), middle, white);
+    }
+    add_point_light(s, light * size, Spectrum(1.0));
+    return s;
+  }
+  double floor_solid_angle() const {
+    return rect_solid_angle(-kHalfFloor - light.x, kHalfFloor - light.x, -kHalfFloor - light.z,
+                            kHalfFloor - light.z, light.y);
+  }
+};
+
 std::vector<Case> cases() {
   std::vector<Case> c;
   // The octant beams' side planes x = 0 and z = 0 run exactly along tile edges.
@@ -213,6 +261,13 @@ std::vector<Case> cases() {
                  add_point_light(s, {0.3 * u, 1, 0.1 * u}, Spectrum(1.0));
                  return s;
                }, rect_solid_angle(-1e6, 1e6, -1e6, 1e6, 1.0), 64, /* 1e-16 * 1e6 m / 1 m */ 1e-9});
+  // A closed mesh dipping through its floor by 1e-9 of its size, at the
+  // sizes of a model in millimetres, in metres and in kilometres.
+  for (const double size : {1e-3, 1.0, 1e3}) {
+    const DippingVase vase{size, {0.61, 3.0, 0.23}};
+    c.push_back({"closed_mesh_dipping_through_a_floor_" + std::string(size < 1 ? "mm" : size > 1 ? "km" : "m"),
+                 [vase] { return vase.build(); }, vase.floor_solid_angle()});
+  }
   // Each case again, moved by a rigid motion with no simple numbers in it and
   // far from the origin: the degeneracies become near-degeneracies of rounded
   // coordinates (what scenes from modelling tools have), which only exact
