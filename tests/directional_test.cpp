@@ -221,5 +221,47 @@ TEST(Directional, FinelyTessellatedWaterLeavesNoHoles) {
   }
 }
 
+// A dense closed mesh far smaller than the scene (a 6,000-triangle ball on a
+// 4 m floor) lies wholly inside one quarter of the sun's beam for several
+// quarterings in a row: its candidates do not thin out from one level to the
+// next, but the other quarters do, and a few levels down the ball straddles
+// the quarters. Quartering must go on until the splits are small (a split of
+// all 6,000 costs 36M pair tests: the 78k-triangle assets that never finished
+// had splits of 31k), and the light must land as without any quartering.
+TEST(Directional, DenseMeshInOneQuarterIsQuarteredDown) {
+  Scene s;
+  const int white = add_material(s, Spectrum(0.8));
+  add_quad(s, {-2, 0, -2}, {-2, 0, 2}, {2, 0, 2}, {2, 0, -2}, white);
+  const int rings = 40, segments = 80;  // 6,240 triangles
+  const Vec3 centre(0.37, 0.0502, 0.21);
+  const double r = 0.05;
+  auto at = [&](int i, int j) {
+    const double th = kPi * i / rings, ph = 2 * kPi * j / segments;
+    return centre + r * Vec3(std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph));
+  };
+  for (int i = 0; i < rings; ++i)
+    for (int j = 0; j < segments; ++j) {
+      if (i > 0) add_outward(s, at(i, j), at(i, j + 1), at(i + 1, j + 1), centre, white);
+      if (i + 1 < rings) add_outward(s, at(i, j), at(i + 1, j + 1), at(i + 1, j), centre, white);
+    }
+  const Vec3 dir = glm::normalize(Vec3(0.3, -1.0, 0.2));
+  const double E = 3.0, cos_t = -dir.y;
+  add_directional_light(s, dir, Spectrum(E));
+  s.finalise();
+  ASSERT_GT(s.triangles.size(), 6000u);
+  std::size_t largest = 0;
+  TraceOptions options;
+  options.on_split = [&](const SplitEvent& e) { largest = std::max(largest, e.candidates.size()); };
+  options.threads = 1;
+  const LightTransport t = trace_lights(s, options);
+  EXPECT_LE(largest, 1024u);  // the tracer's kQuarteringPaysAbove
+  EXPECT_GT(t.stats.subdivided, 20u);
+  // Everything within the floor's outline lands on the floor or the ball.
+  const LedgerEntry e = t.ledger.total();
+  EXPECT_NEAR(sum(e.deposited), 3.0 * E * cos_t * 16.0, 1e-12 * sum(e.deposited));
+  EXPECT_LE(sum(e.absorbed), 1e-12 * sum(e.deposited));
+  EXPECT_LE(e.rel_imbalance(), 1e-12);
+}
+
 }  // namespace
 }  // namespace frustra

@@ -166,30 +166,68 @@ class LightPass {
     return out;
   }
 
-  // `parent_candidates`: how many candidates the beam this one was quartered
-  // from had (0 for a beam that is not a quarter). Quartering stops when it no
-  // longer thins the candidates out: a sliver of a beam along many triangles
-  // keeps them all however often it is cut.
-  BeamResult process(const Beam& beam, std::size_t parent_candidates = 0) {
-    // The kernel is per thread, and this runs as a task on any of them.
-    const KernelScope kernel(options_.kernel);
+  // Traces `beam` and everything it spawns.
+  BeamResult process(const Beam& beam) {
+    const KernelScope kernel(options_.kernel);  // per thread, and this runs as a task on any of them
     const PredicateStats before = predicate_stats();
-    BeamResult out;
     std::vector<int> candidates;
     beam_candidates(scene_.triangles, scene_.bvh, beam, candidates);
-    const bool progress = parent_candidates == 0 || candidates.size() < parent_candidates;
-    if (int(candidates.size()) > options_.max_candidates && beam.subdivision < options_.max_subdivision &&
-        progress) {
-      count_predicates(before, out);
+    BeamResult out;
+    count_predicates(before, out);
+    out.append(process(beam, candidates, 0));
+    return out;
+  }
+
+ private:
+  // Whether a beam with `count` candidates, quartered from one with `parent`
+  // (0: not a quarter), is to be quartered in turn, its quarters having
+  // `quarters` candidates each. While quartering thins the candidates out it
+  // goes on. Where it does not, a split of up to kQuarteringPaysAbove
+  // candidates is cheap (a tenth of a second) and the beam is split as it is:
+  // a sliver of a beam along many long triangles keeps them all in every
+  // quarter, and cutting light more finely also culls more of it (admit judges
+  // a child by its own fragment, cut by the quarters). Beyond that a split
+  // costs the square of its candidates (each pair is ordered), and quartering
+  // goes on while it costs at most kQuarteringSlack times the split it
+  // replaces: a dense mesh wholly inside one quarter keeps its candidates in
+  // that quarter while the others cost little, and a level down it straddles
+  // the quarters (a 78k-triangle asset had splits of 31k candidates, 100 s
+  // each). In all, at most kQuarteringSlack^max_subdivision times the work.
+  static bool keep_quartering(std::size_t count, std::size_t parent, const std::vector<std::vector<int>>& quarters) {
+    if (parent == 0 || count < parent) return true;
+    if (count <= std::size_t(kQuarteringPaysAbove)) return false;
+    double cost = 0.0;
+    for (const std::vector<int>& q : quarters) cost += double(q.size()) * double(q.size());
+    return cost <= kQuarteringSlack * double(count) * double(count);
+  }
+  static constexpr int kQuarteringPaysAbove = 1024;
+  static constexpr double kQuarteringSlack = 1.25;
+
+  // Traces `beam`, whose candidate triangles are `candidates`: quartered while
+  // it has too many of them (see keep_quartering), else split and booked.
+  // `parent`: how many candidates the beam it was quartered from had, or 0.
+  BeamResult process(const Beam& beam, const std::vector<int>& candidates, std::size_t parent) {
+    const KernelScope kernel(options_.kernel);
+    BeamResult out;
+    if (int(candidates.size()) > options_.max_candidates && beam.subdivision < options_.max_subdivision) {
+      const PredicateStats before = predicate_stats();
       const std::vector<Beam> children = subdivide(beam);
-      std::vector<BeamResult> parts(children.size());
-      tbb::parallel_for(std::size_t(0), children.size(),
-                        [&](std::size_t i) { parts[i] = process(children[i], candidates.size()); });
-      out.stats.subdivided = 1;
-      out.append(parts);
-      return out;
+      std::vector<std::vector<int>> quarters(children.size());
+      for (std::size_t i = 0; i < children.size(); ++i)
+        beam_candidates(scene_.triangles, scene_.bvh, children[i], quarters[i]);
+      count_predicates(before, out);
+      if (keep_quartering(candidates.size(), parent, quarters)) {
+        std::vector<BeamResult> parts(children.size());
+        tbb::parallel_for(std::size_t(0), children.size(), [&](std::size_t i) {
+          parts[i] = process(children[i], quarters[i], candidates.size());
+        });
+        out.stats.subdivided = 1;
+        out.append(parts);
+        return out;
+      }
     }
     std::vector<Beam> reflected;  // every child beam: reflected and refracted
+    const PredicateStats before = predicate_stats();
     split_and_book(beam, candidates, out, reflected);
     count_predicates(before, out);
     if (!reflected.empty()) {
@@ -200,7 +238,6 @@ class LightPass {
     return out;
   }
 
- private:
   static void count_predicates(const PredicateStats& before, BeamResult& out) {
     const PredicateStats& after = predicate_stats();
     out.stats.predicate_calls += after.calls - before.calls;
