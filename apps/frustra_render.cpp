@@ -68,6 +68,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 100000))->capture_default_str();
   cli.add_option("--min-flux", trace.min_flux, "fraction of its light's flux below which a beam is culled")
       ->check(CLI::Range(0.0, 1.0))->capture_default_str();
+  cli.add_option("--max-beams", trace.max_beams,
+                 "beam budget: at most this many beams split per light (0: no limit); each beam may spend it in "
+                 "proportion to its flux, and what is left untraced is booked as truncated")
+      ->capture_default_str();
   cli.add_option("--tolerance", trace.tolerance,
                  "refraction: largest angle (radians) by which a refracted beam's corner rays may miss "
                  "its fitted apex, and largest spread of its Fresnel factor or medium transmittance, "
@@ -140,6 +144,15 @@ int main(int argc, char** argv) {
     const frustra::LightTransport transport = frustra::trace_lights(scene, trace);
     light_bar.finish();
     for (const std::string& w : transport.stats.warnings) std::cerr << "warning: " << w << "\n";
+    if (transport.stats.over_budget > 0) {
+      const frustra::LedgerEntry e = transport.ledger.total();
+      std::fprintf(stderr,
+                   "warning: the beam budget (--max-beams %llu) left %llu beams untraced, booked as truncated "
+                   "(%.3g%% of the light emitted, with what the depth cap truncated); --max-beams 0 traces the "
+                   "whole tree\n",
+                   (unsigned long long)trace.max_beams, (unsigned long long)transport.stats.over_budget,
+                   100.0 * frustra::sum(e.truncated) / frustra::sum(e.emitted));
+    }
 
     frustra::RenderOptions render;
     render.width = width;

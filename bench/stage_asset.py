@@ -3,7 +3,7 @@
 a sun, a camera framing it and a two-triangle floor at its lowest point.
 
     stage_asset.py IN.gltf|IN.glb OUT.gltf [--scale S] [--offset X,Y,Z]
-                   [--no-floor] [--strip-textures]
+                   [--no-floor] [--strip-textures [--smooth-glass]]
 
 Sample assets come without lights or cameras (frustra needs both) and float in
 space (caustics and shadows need somewhere to land). The additions are named
@@ -119,7 +119,10 @@ def main():
     ap.add_argument("--offset", default="0,0,0", help="then move it by X,Y,Z metres")
     ap.add_argument("--no-floor", action="store_true")
     ap.add_argument("--strip-textures", action="store_true",
-                    help="drop images, textures and material extensions (factors stay)")
+                    help="drop images, textures and every reference to them (factors stay)")
+    ap.add_argument("--smooth-glass", action="store_true",
+                    help="with --strip-textures: transmissive materials get roughness 0 (assets keep glass's "
+                         "roughness in the texture just stripped, its factor left at 1)")
     ap.add_argument("--sun-lux", type=float, default=2049.0, help="the sun's illuminance")
     args = ap.parse_args()
     offset = [float(x) for x in args.offset.split(",")]
@@ -145,17 +148,23 @@ def main():
     if args.strip_textures:
         for key in ("images", "textures", "samplers"):
             doc.pop(key, None)
+
+        def strip(obj):  # every "...Texture" reference, wherever an extension put it
+            if isinstance(obj, dict):
+                for k in [k for k in obj if k.endswith("Texture")]:
+                    del obj[k]
+                for v in obj.values():
+                    strip(v)
         for m in doc.get("materials", []):
-            pbr = m.get("pbrMetallicRoughness", {})
-            for k in ("baseColorTexture", "metallicRoughnessTexture"):
-                pbr.pop(k, None)
-            for k in ("normalTexture", "occlusionTexture", "emissiveTexture", "extensions"):
-                m.pop(k, None)
-        doc["extensionsUsed"] = [e for e in doc.get("extensionsUsed", []) if not e.startswith("KHR_materials")
-                                 and e != "KHR_texture_transform"]
-        doc["extensionsRequired"] = [e for e in doc.get("extensionsRequired", []) if e in doc["extensionsUsed"]]
-        if not doc["extensionsRequired"]:
-            doc.pop("extensionsRequired")
+            strip(m)
+            if args.smooth_glass and "KHR_materials_transmission" in m.get("extensions", {}):
+                m.setdefault("pbrMetallicRoughness", {})["roughnessFactor"] = 0.0
+        for key in ("extensionsUsed", "extensionsRequired"):
+            kept = [e for e in doc.get(key, []) if e != "KHR_texture_transform"]
+            if kept:
+                doc[key] = kept
+            else:
+                doc.pop(key, None)
 
     scene_index = doc.get("scene", 0)
     scene = doc["scenes"][scene_index]

@@ -17,6 +17,7 @@ add_executable(frustra_tests
   medium_test.cpp
   texture_test.cpp
   degeneracy_test.cpp
+  real_asset_test.cpp
   scene_generator_test.cpp
   debug_test.cpp
   shard_test.cpp)

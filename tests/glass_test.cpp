@@ -263,5 +263,48 @@ TEST(Glass, GlassSphereCausticAgainstReference) {
   EXPECT_LE(std::abs(run.direct_paths.rel_bias), 0.01);
 }
 
+// The beam budget on the faceted glass ball (50k beams split without one):
+// a budget that bites bounds the beams its spawned beams may split, books what
+// it leaves untraced as truncated (the ledger still balancing), cuts the same
+// beams on any number of threads, and loses less light the larger it is. A
+// huge one cuts only the slivers that carry next to nothing (a beam may spend
+// its share of the budget by flux, and rounding slivers carry 1e-19 of it).
+TEST(Glass, BeamBudgetBoundsTheTreeAndBooksTheRest) {
+  const Scene s = load_gltf(testing::data_dir() + "/refs/s2_glass_sphere.gltf");
+  auto run = [&](std::uint64_t max_beams, int threads) {
+    TraceOptions o;
+    o.max_beams = max_beams;
+    o.threads = threads;
+    return trace_lights(s, o);
+  };
+  const LightTransport free = run(0, 0), roomy = run(std::uint64_t(1) << 62, 0);
+  const LedgerEntry r = roomy.ledger.total();
+  EXPECT_LE(sum(r.truncated), 1e-12 * sum(r.emitted));
+  EXPECT_NEAR(sum(r.deposited), sum(free.ledger.total().deposited), 1e-12 * sum(r.emitted));
+  EXPECT_LE(roomy.stats.beams, free.stats.beams);
+  EXPECT_GT(free.stats.beams, 40000u);
+
+  double lost_before = INFINITY;
+  for (const std::uint64_t budget : {20000, 200000, 2000000}) {
+    const LightTransport one = run(budget, 1), two = run(budget, 2);
+    const LedgerEntry e = one.ledger.total();
+    EXPECT_LE(e.rel_imbalance(), 1e-12);
+    EXPECT_GT(one.stats.over_budget, 0u) << budget;
+    // Every split takes one of the budget, except those of the primary beams'
+    // quarters, which are always traced.
+    EXPECT_LE(one.stats.beams, budget + one.stats.subdivided * 4) << budget;
+    EXPECT_LT(one.stats.beams, free.stats.beams) << budget;
+    EXPECT_EQ(two.stats.beams, one.stats.beams);
+    EXPECT_EQ(two.ledger.total().truncated, e.truncated);
+    EXPECT_EQ(two.ledger.total().deposited, e.deposited);
+    // Nothing here reaches the depth cap: all that is truncated is the budget's.
+    EXPECT_GT(sum(e.truncated), 0.0);
+    EXPECT_EQ(free.stats.truncated, 0u);
+    const double lost = sum(e.truncated);
+    EXPECT_LT(lost, lost_before) << budget;
+    lost_before = lost;
+  }
+}
+
 }  // namespace
 }  // namespace frustra

@@ -17,6 +17,7 @@ std::string report_json(const LightTransport& transport, const TraceOptions& opt
                 {"refracted", s.refracted},
                 {"culled", s.culled},
                 {"truncated", s.truncated},
+                {"over_budget", s.over_budget},
                 {"fragments", s.fragments},
                 {"max_generation", s.max_generation},
                 {"max_partition_correction", s.max_partition_error},

@@ -51,6 +51,7 @@ struct BeamResult {
     stats.reflected += o.stats.reflected;
     stats.culled += o.stats.culled;
     stats.truncated += o.stats.truncated;
+    stats.over_budget += o.stats.over_budget;
     stats.max_generation = std::max(stats.max_generation, o.stats.max_generation);
     stats.refracted += o.stats.refracted;
     stats.max_partition_error = std::max(stats.max_partition_error, o.stats.max_partition_error);
@@ -86,7 +87,11 @@ std::vector<Beam> subdivide(const Beam& beam) {
       for (const Vec3& q : c.corners) c.rays.push_back(interpolate_ray(section, beam.rays, q));
     }
     c.subdivision = beam.subdivision + 1;
-    if (whole > 0.0) c.share = beam.share * beam_measure(c.base(), c.apex) / whole;
+    if (whole > 0.0) {
+      const double part = beam_measure(c.base(), c.apex) / whole;
+      c.share = beam.share * part;
+      c.budget = beam.budget * part;
+    }
     children.push_back(std::move(c));
   }
   return children;
@@ -169,6 +174,14 @@ class LightPass {
   // Traces `beam` and everything it spawns.
   BeamResult process(const Beam& beam) {
     const KernelScope kernel(options_.kernel);  // per thread, and this runs as a task on any of them
+    if (beam.generation > 0 && beam.budget < 1.0) {
+      // Over the beam budget: what it carries is booked, untraced.
+      BeamResult out;
+      out.ledger.truncated += beam.intensity * measure(beam, beam.base());
+      ++out.stats.truncated;
+      ++out.stats.over_budget;
+      return out;
+    }
     const PredicateStats before = predicate_stats();
     std::vector<int> candidates;
     beam_candidates(scene_.triangles, scene_.bvh, beam, candidates);
@@ -701,9 +714,15 @@ class LightPass {
     for (const FootprintDraft& d : drafts)
       out.footprints.push_back(&arena.add(d.record, beam.id, d.section, d.medium_entry ? &*d.medium_entry : nullptr,
                                           d.pieces));
+    // The children share what is left of the budget by the flux they carry.
+    double spawned = 0.0;
+    for (const Beam& c : reflected) spawned += magnitude(c.intensity) * measure(c, c.base());
     for (std::size_t i = 0; i < reflected.size(); ++i) {
       reflected[i].id = beam.id + "." + std::to_string(i);
       reflected[i].parent = beam.id;
+      if (std::isfinite(beam.budget) && spawned > 0.0)
+        reflected[i].budget = std::max(0.0, beam.budget - 1.0) * magnitude(reflected[i].intensity) *
+                              measure(reflected[i], reflected[i].base()) / spawned;
     }
     if (observed) options_.on_split({beam, candidates, *observed, out.ledger, reflected, in_split});
     if (options_.progress && total_flux_ > 0.0) {
@@ -754,7 +773,14 @@ LightTransport trace_lights(const Scene& scene, const TraceOptions& options) {
     light_flux.push_back(sum(entry.emitted));
     out.ledger.lights.push_back(entry);
   }
-  for (std::size_t i = 0; i < beams.size(); ++i) beams[i].id = std::to_string(i);
+  for (std::size_t i = 0; i < beams.size(); ++i) {
+    Beam& b = beams[i];
+    b.id = std::to_string(i);
+    // Each primary beam's part of its light's budget, by the flux it carries.
+    if (options.max_beams > 0 && light_flux[b.light] > 0.0)
+      b.budget = double(options.max_beams) * sum(b.intensity) *
+                 falloff_measure(scene.lights[b.light], b.axis, b.base(), b.apex) / light_flux[b.light];
+  }
   if (options.shards > 1) {
     std::vector<Beam> part;
     for (LedgerEntry& e : out.ledger.lights) e.emitted = Spectrum(0.0);

@@ -9,6 +9,7 @@
 #include "frustra/spectrum.h"
 
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -64,6 +65,10 @@ struct Beam {
   // judges its fragments as parts of that uncut beam, since such cuts must not
   // cull light.
   double share = 1.0;
+  // How many beams this one and all it spawns may split (TraceOptions::
+  // max_beams): its light's budget, handed down the tree by flux. Infinite
+  // without a budget.
+  double budget = std::numeric_limits<double>::infinity();
   BeamKind kind = BeamKind::Primary;
 
   std::size_t sides() const { return corners.size(); }

@@ -19,7 +19,7 @@ struct LedgerEntry {
   Spectrum escaped{0.0};    // left the scene without meeting anything
   Spectrum absorbed{0.0};   // back faces of one-sided surfaces; specular surfaces not yet traced
   Spectrum culled{0.0};     // beams below the flux threshold
-  Spectrum truncated{0.0};  // beams stopped by the depth cap
+  Spectrum truncated{0.0};  // beams stopped by the depth cap or the beam budget
 
   Spectrum accounted() const { return deposited + escaped + absorbed + culled + truncated; }
   // |emitted - accounted| / emitted, summed over bands (0 when nothing is emitted).

@@ -45,6 +45,17 @@ struct TraceOptions {
   // bounded so that cost follows the visible fragments, not the scene size.
   int max_candidates = 24;
   int max_subdivision = 10;
+  // The beam budget: at most this many beams split per light (0: no limit),
+  // so that a scene whose tree would be huge (thick glass, where internal
+  // reflections fragment on every facet) ends in bounded time. Each beam may
+  // spend its light's budget in proportion to its flux: it is handed down the
+  // tree, each split taking one, its children sharing the rest by the flux
+  // they carry (its quarters by their part of it). A spawned beam left with
+  // less than one is not traced: its flux is booked as truncated and counted
+  // in TraceStats::over_budget. Deterministic (the same cut on any number of
+  // threads); a part of the tree that needs more than its share is cut even
+  // where others need less, so the beams split stay below the budget.
+  std::uint64_t max_beams = 0;
   int threads = 0;  // 0: all cores
   // Trace only part `shard` of `shards` deterministic parts: the primary beams
   // whose index i has i % shards == shard (their ids stay those of the whole
@@ -89,7 +100,8 @@ struct TraceStats {
   std::uint64_t reflected = 0;           // reflected child beams (mirrors, glass)
   std::uint64_t refracted = 0;           // refracted child beams
   std::uint64_t culled = 0;              // beams below the flux threshold
-  std::uint64_t truncated = 0;           // beams beyond the depth cap
+  std::uint64_t truncated = 0;           // beams beyond the depth cap, or over the budget
+  std::uint64_t over_budget = 0;         // of those, beams not traced for the beam budget
   int max_generation = 0;                // deepest beam traced
   // Largest |parts / beam - 1| corrected in a split, relative to the beam's
   // measure or for a needle its width squared (see measure_scale).

@@ -1,0 +1,146 @@
+// Real assets as users bring them: small Khronos sample models (data/assets/,
+// attribution in its README), staged with a sun, a camera and a floor at the
+// model's lowest point (bench/stage_asset.py), and the variants a user's scene
+// makes of them: without the floor, in millimetres and in kilometres (scaled
+// by 1e-3 and 1e3), and 1 km off the origin. Each is traced and rendered (in
+// CI also under ASan and UBSan): the ledger balances, nothing is NaN, the
+// image is lit; and since neither the sun's irradiance nor radiance depends on
+// the scene's size or place, every variant but the floorless one lands the
+// same fraction of the light and shows the same image as the staged asset.
+#include "frustra/film.h"
+#include "frustra/gltf_loader.h"
+#include "frustra/renderer.h"
+#include "frustra/tracer.h"
+#include "support/scene_builder.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <string>
+
+namespace frustra {
+namespace {
+
+using testing::data_dir;
+
+// The candle holder's thick glass runs to 560k beams (internal reflections
+// fragment on every facet); a beam budget keeps its sanitizer run short and
+// puts the budget's booking under test on real geometry. The budget is a
+// share of the sun's flux, and the sun's beam covers the scene's box with a
+// margin that grows with its distance from the origin and is at least 1 m:
+// so the share that reaches the model, and what the budget cuts, differ from
+// one variant to another, and its variants are not compared.
+constexpr std::uint64_t kBeamBudget = 60000;
+bool budgeted(const std::string& asset) { return asset == "GlassHurricaneCandleHolder"; }
+
+enum class Variant { Staged, NoFloor, Millimetres, Kilometres, Moved };
+const char* to_string(Variant v) {
+  switch (v) {
+    case Variant::Staged: return "staged";
+    case Variant::NoFloor: return "no_floor";
+    case Variant::Millimetres: return "in_millimetres";
+    case Variant::Kilometres: return "in_kilometres";
+    case Variant::Moved: return "moved_1km";
+  }
+  return "";
+}
+
+// Every point of the scene (geometry, lights, cameras) through `f`.
+void transform(Scene& s, const std::function<Vec3(const Vec3&)>& f) {
+  for (Triangle& t : s.triangles)
+    for (Vec3& v : t.v) v = f(v);
+  for (Light& l : s.lights) l.position = f(l.position);
+  for (Camera& c : s.cameras) c.position = f(c.position);
+}
+
+Scene load_variant(const std::string& asset, Variant v) {
+  Scene s = load_gltf(data_dir() + "/assets/" + asset + "/" + asset + ".gltf");
+  switch (v) {
+    case Variant::Staged: break;
+    case Variant::NoFloor: {
+      std::erase_if(s.triangles, [&](const Triangle& t) { return s.materials[t.material].name == "added_floor"; });
+      break;
+    }
+    case Variant::Millimetres: transform(s, [](const Vec3& p) { return p * 1e-3; }); break;
+    case Variant::Kilometres: transform(s, [](const Vec3& p) { return p * 1e3; }); break;
+    case Variant::Moved: transform(s, [](const Vec3& p) { return p + Vec3(734.2, -281.9, 596.3); }); break;
+  }
+  s.finalise();
+  return s;
+}
+
+struct Outcome {
+  LightTransport transport;
+  Film film;
+};
+
+Outcome render(const Scene& s, std::uint64_t max_beams) {
+  TraceOptions trace;
+  trace.max_beams = max_beams;
+  Outcome o{trace_lights(s, trace), {}};
+  const FootprintIndex index(o.transport.footprints, s.triangles);
+  RenderOptions r;
+  r.width = 48;
+  r.spp = 4;
+  r.edge_spp = 4;
+  o.film = render_camera(s, index, r);
+  return o;
+}
+
+double mean(const Film& f) {
+  double m = 0.0;
+  for (const Spectrum& p : f.pixels) m += sum(p);
+  return m / double(f.pixels.size());
+}
+
+class RealAsset : public ::testing::TestWithParam<std::tuple<std::string, Variant>> {};
+
+TEST_P(RealAsset, RendersLitBalancedAndTheSameAtAnyScaleOrPlace) {
+  const auto& [asset, variant] = GetParam();
+  const std::uint64_t max_beams = budgeted(asset) ? kBeamBudget : 0;
+  const Outcome o = render(load_variant(asset, variant), max_beams);
+  const LedgerEntry e = o.transport.ledger.total();
+  EXPECT_LE(e.rel_imbalance(), 1e-12);
+  for (const Spectrum& x : {e.emitted, e.deposited, e.escaped, e.absorbed, e.culled, e.truncated})
+    EXPECT_TRUE(finite(x));
+  EXPECT_GT(sum(e.deposited), 0.1 * sum(e.emitted));
+  if (budgeted(asset)) {
+    EXPECT_GT(o.transport.stats.over_budget, 0u);
+  }
+  for (const Footprint& f : o.transport.footprints) ASSERT_TRUE(finite(f.intensity)) << f.beam;
+  std::size_t lit = 0;
+  for (const Spectrum& p : o.film.pixels) {
+    ASSERT_TRUE(finite(p) && p.x >= 0.0 && p.y >= 0.0 && p.z >= 0.0);
+    lit += sum(p) > 0.0;
+  }
+  // The floor fills most of the view; without it, the model some of it.
+  EXPECT_GT(lit, o.film.pixels.size() / (variant == Variant::NoFloor ? 20 : 4)) << "pixels lit";
+  if (variant == Variant::Staged || budgeted(asset)) return;
+
+  const Outcome staged = render(load_variant(asset, Variant::Staged), 0);
+  const double staged_deposit = sum(staged.transport.ledger.total().deposited);
+  if (variant == Variant::NoFloor) {
+    EXPECT_LT(sum(e.deposited), staged_deposit);  // what the floor caught now escapes
+    return;
+  }
+  // The sun lands E cos(theta) per unit area whatever the size, so the
+  // deposit scales with the area; radiance does not scale at all. Rounding
+  // moves with the scale and the offset (1e-13 m at 1 km: 1e-11 of a 1 cm
+  // detail), so a near-degenerate contact (the floor at the model's lowest
+  // point) may tip the other way: equal to 1e-6.
+  const double area = variant == Variant::Millimetres ? 1e-6 : variant == Variant::Kilometres ? 1e6 : 1.0;
+  EXPECT_NEAR(sum(e.deposited) / area, staged_deposit, 1e-6 * staged_deposit);
+  EXPECT_NEAR(mean(o.film), mean(staged.film), 1e-6 * mean(staged.film));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Khronos, RealAsset,
+    ::testing::Combine(::testing::Values(std::string("Avocado"), std::string("GlassBrokenWindow"),
+                                         std::string("GlassHurricaneCandleHolder"), std::string("WaterBottle")),
+                       ::testing::Values(Variant::Staged, Variant::NoFloor, Variant::Millimetres,
+                                         Variant::Kilometres, Variant::Moved)),
+    [](const auto& info) { return std::string(std::get<0>(info.param)) + "_" + to_string(std::get<1>(info.param)); });
+
+}  // namespace
+}  // namespace frustra
