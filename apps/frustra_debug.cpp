@@ -354,9 +354,9 @@ int main(int argc, char** argv) {
       if (x < 0 || y < 0 || x >= width || y >= height)
         throw std::invalid_argument("--pixel " + pixel + ": outside the " + std::to_string(width) + "x" +
                                     std::to_string(height) + " image");
-      app::ProgressBar bar("light pass (finding the pixel's beams)", !quiet);
+      app::ProgressBar bar("light pass (finding the pixel's beams)", !quiet, "beams split");
       TraceOptions first = trace;
-      first.progress = [&](double f) { bar.update(f); };
+      first.progress = [&](double f, std::uint64_t beams) { bar.update(f, beams); };
       const LightTransport t = trace_lights(scene, first);
       bar.finish();
       const FootprintIndex index(t.footprints, scene.triangles);
@@ -373,8 +373,8 @@ int main(int argc, char** argv) {
     }
 
     TreeWriter writer(scene, obj_path, json_path, sel, escape_length);
-    app::ProgressBar bar("light pass", !quiet);
-    trace.progress = [&](double f) { bar.update(f); };
+    app::ProgressBar bar("light pass", !quiet, "beams split");
+    trace.progress = [&](double f, std::uint64_t beams) { bar.update(f, beams); };
     trace.on_split = [&](const SplitEvent& e) { writer.write(e); };
     const LightTransport t = trace_lights(scene, trace);
     bar.finish();

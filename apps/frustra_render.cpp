@@ -139,8 +139,8 @@ int main(int argc, char** argv) {
                   : rgb        ? frustra::Bands::rgb()
                                : frustra::default_bands(scene);
     if (spectral == 0 && !rgb && trace.bands.size() != 3) spectral = int(trace.bands.size());
-    frustra::app::ProgressBar light_bar("light pass", !quiet);
-    trace.progress = [&](double f) { light_bar.update(f); };
+    frustra::app::ProgressBar light_bar("light pass", !quiet, "beams split");
+    trace.progress = [&](double f, std::uint64_t beams) { light_bar.update(f, beams); };
     const frustra::LightTransport transport = frustra::trace_lights(scene, trace);
     light_bar.finish();
     for (const std::string& w : transport.stats.warnings) std::cerr << "warning: " << w << "\n";

@@ -725,9 +725,10 @@ class LightPass {
                               measure(reflected[i], reflected[i].base()) / spawned;
     }
     if (observed) options_.on_split({beam, candidates, *observed, out.ledger, reflected, in_split});
+    const std::uint64_t beams = beams_split_.fetch_add(1) + 1;
     if (options_.progress && total_flux_ > 0.0) {
       const double done = done_.fetch_add(finished) + finished;
-      options_.progress(std::min(1.0, done / total_flux_));
+      options_.progress(std::min(1.0, done / total_flux_), beams);
     }
   }
 
@@ -737,6 +738,7 @@ class LightPass {
   std::vector<double> light_flux_;
   double total_flux_ = 0.0;
   std::atomic<double> done_{0.0};
+  std::atomic<std::uint64_t> beams_split_{0};
 };
 
 }  // namespace

@@ -65,8 +65,10 @@ struct TraceOptions {
   int shard = 0, shards = 1;
   // How predicates decide and the splitter constructs (see kernel.h).
   Kernel kernel = Kernel::Filtered;
-  // Called with the fraction of emitted flux traced so far, from any thread.
-  std::function<void(double)> progress;
+  // Called after each beam is split, from any thread, with the fraction of
+  // the emitted flux whose path has ended and the number of beams split so
+  // far (in glass, light travels on for many beams before any of it ends).
+  std::function<void(double fraction, std::uint64_t beams)> progress;
   // Called after each beam is split and booked, from any thread: for checks
   // (bench/robustness) and tools that show the beam tree (frustra-debug).
   std::function<void(const struct SplitEvent&)> on_split;
