@@ -12,6 +12,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -140,7 +141,16 @@ int main(int argc, char** argv) {
                                : frustra::default_bands(scene);
     if (spectral == 0 && !rgb && trace.bands.size() != 3) spectral = int(trace.bands.size());
     frustra::app::ProgressBar light_bar("light pass", !quiet, "beams split");
-    trace.progress = [&](double f, std::uint64_t beams) { light_bar.update(f, beams); };
+    // A tree this large takes minutes: say so while there is time to choose.
+    constexpr std::uint64_t kLargeTree = 2000000;
+    std::atomic<bool> told_large{false};
+    trace.progress = [&](double f, std::uint64_t beams) {
+      light_bar.update(f, beams);
+      if (beams >= kLargeTree && trace.max_beams == 0 && !told_large.exchange(true))
+        light_bar.note("warning: the beam tree is large (" + std::to_string(kLargeTree) + " beams split with " +
+                       std::to_string(int(100.0 * f)) + "% of the light's paths ended); --max-beams bounds it, "
+                       "booking what it leaves untraced as truncated");
+    };
     const frustra::LightTransport transport = frustra::trace_lights(scene, trace);
     light_bar.finish();
     for (const std::string& w : transport.stats.warnings) std::cerr << "warning: " << w << "\n";

@@ -47,6 +47,12 @@ void ProgressBar::draw(int percent, std::uint64_t count) {
   drawn_ = std::chrono::steady_clock::now();
 }
 
+void ProgressBar::note(const std::string& line) {
+  std::lock_guard lock(mutex_);
+  std::fprintf(stderr, "%s%s\n", enabled_ && on_terminal() && !done_ && shown_.load() >= 0 ? "\n" : "", line.c_str());
+  std::fflush(stderr);
+}
+
 void ProgressBar::finish() {
   if (!enabled_) return;
   update(1.0);

@@ -20,6 +20,8 @@ class ProgressBar {
   ~ProgressBar() { finish(); }
   // `count`: the work done so far, shown for a bar with a count name.
   void update(double fraction, std::uint64_t count = 0);
+  // A line of its own above the bar (a warning while the work goes on).
+  void note(const std::string& line);
   void finish();
 
  private:
