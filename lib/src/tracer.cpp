@@ -187,39 +187,39 @@ class LightPass {
     beam_candidates(scene_.triangles, scene_.bvh, beam, candidates);
     BeamResult out;
     count_predicates(before, out);
-    out.append(process(beam, candidates, 0));
+    out.append(process(beam, candidates));
     return out;
   }
 
  private:
-  // Whether a beam with `count` candidates, quartered from one with `parent`
-  // (0: not a quarter), is to be quartered in turn, its quarters having
-  // `quarters` candidates each. While quartering thins the candidates out it
-  // goes on. Where it does not, a split of up to kQuarteringPaysAbove
-  // candidates is cheap (a tenth of a second) and the beam is split as it is:
-  // a sliver of a beam along many long triangles keeps them all in every
-  // quarter, and cutting light more finely also culls more of it (admit judges
-  // a child by its own fragment, cut by the quarters). Beyond that a split
-  // costs the square of its candidates (each pair is ordered), and quartering
-  // goes on while it costs at most kQuarteringSlack times the split it
-  // replaces: a dense mesh wholly inside one quarter keeps its candidates in
-  // that quarter while the others cost little, and a level down it straddles
-  // the quarters (a 78k-triangle asset had splits of 31k candidates, 100 s
-  // each). In all, at most kQuarteringSlack^max_subdivision times the work.
-  static bool keep_quartering(std::size_t count, std::size_t parent, const std::vector<std::vector<int>>& quarters) {
-    if (parent == 0 || count < parent) return true;
-    if (count <= std::size_t(kQuarteringPaysAbove)) return false;
+  // Whether a beam with `count` candidates (more than max_candidates) is to be
+  // quartered, its quarters having `quarters` candidates each: when that
+  // pays. A split costs about the square of its candidates (each pair is
+  // ordered), so quartering pays when the quarters' squares add up to no more
+  // than the beam's: a sliver of a beam along long triangles keeps them all in
+  // every quarter (four times the cost), and a beam whose candidates thin out
+  // by a few per quarter gains nothing either, while each quarter spawns its
+  // own children (inside glass, quartering every generation this way grew a
+  // lamp's tree from 160k beams to 1.9M). A dense mesh wholly inside one
+  // quarter keeps its candidates there at no gain while the other quarters
+  // cost little, and a level down it straddles the quarters: beyond
+  // kQuarteringPaysAbove candidates (a split of a tenth of a second),
+  // quartering goes on while it costs at most kQuarteringSlack times the
+  // split it replaces (a 78k-triangle asset had splits of 31k candidates, 100 s
+  // each): at most kQuarteringSlack^max_subdivision times the work in all.
+  static bool quartering_pays(std::size_t count, const std::vector<std::vector<int>>& quarters) {
     double cost = 0.0;
     for (const std::vector<int>& q : quarters) cost += double(q.size()) * double(q.size());
-    return cost <= kQuarteringSlack * double(count) * double(count);
+    const double slack = count > std::size_t(kQuarteringPaysAbove) ? kQuarteringSlack : 1.0;
+    return cost <= slack * double(count) * double(count);
   }
   static constexpr int kQuarteringPaysAbove = 1024;
   static constexpr double kQuarteringSlack = 1.25;
 
   // Traces `beam`, whose candidate triangles are `candidates`: quartered while
-  // it has too many of them (see keep_quartering), else split and booked.
-  // `parent`: how many candidates the beam it was quartered from had, or 0.
-  BeamResult process(const Beam& beam, const std::vector<int>& candidates, std::size_t parent) {
+  // it has too many of them and that pays (see quartering_pays), else split
+  // and booked.
+  BeamResult process(const Beam& beam, const std::vector<int>& candidates) {
     const KernelScope kernel(options_.kernel);
     BeamResult out;
     if (int(candidates.size()) > options_.max_candidates && beam.subdivision < options_.max_subdivision) {
@@ -229,11 +229,10 @@ class LightPass {
       for (std::size_t i = 0; i < children.size(); ++i)
         beam_candidates(scene_.triangles, scene_.bvh, children[i], quarters[i]);
       count_predicates(before, out);
-      if (keep_quartering(candidates.size(), parent, quarters)) {
+      if (quartering_pays(candidates.size(), quarters)) {
         std::vector<BeamResult> parts(children.size());
-        tbb::parallel_for(std::size_t(0), children.size(), [&](std::size_t i) {
-          parts[i] = process(children[i], quarters[i], candidates.size());
-        });
+        tbb::parallel_for(std::size_t(0), children.size(),
+                          [&](std::size_t i) { parts[i] = process(children[i], quarters[i]); });
         out.stats.subdivided = 1;
         out.append(parts);
         return out;
