@@ -28,9 +28,9 @@ ROOT = os.path.dirname(HERE)
 DEFAULT_MODELS = "ToyCar,TransmissionRoughnessTest,FlightHelmet,SheenChair,StainedGlassLamp"
 
 
-def run(render, scene, width, threads, extra=()):
-    """One render in a child; its figures parsed from its summary lines."""
-    out = os.path.join(os.path.dirname(scene), "bench_out.exr")
+def run(render, scene, work, width, threads, extra=()):
+    """One render in a child, its image and log in `work`; its figures parsed from its summary lines."""
+    out = os.path.join(work, os.path.splitext(os.path.basename(scene))[0] + "_out.exr")
     cmd = [render, scene, "-o", out, "--width", str(width), "--threads", str(threads), "-q", *extra]
     start = time.monotonic()
     with open(out + ".log", "w+") as log:
@@ -98,7 +98,7 @@ def main():
     print("| scene | triangles | beams split | light pass (s) | camera pass (s) | peak RSS (MiB) | truncated | imbalance |")
     print("|---|---|---|---|---|---|---|---|")
     for name, path in scenes:
-        r = run(args.render, path, args.width, args.threads)
+        r = run(args.render, path, args.work, args.width, args.threads)
         if "error" in r:
             print(f"| {name} | error: {r['error']} | | | | | | |")
             continue

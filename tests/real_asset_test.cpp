@@ -24,7 +24,7 @@ namespace {
 
 using testing::data_dir;
 
-// The candle holder's thick glass runs to 560k beams (internal reflections
+// The candle holder's thick glass runs to 430k beams (internal reflections
 // fragment on every facet); a beam budget keeps its sanitizer run short and
 // puts the budget's booking under test on real geometry. The budget is a
 // share of the sun's flux, and the sun's beam covers the scene's box with a
