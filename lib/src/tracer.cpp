@@ -719,9 +719,10 @@ class LightPass {
     for (std::size_t i = 0; i < reflected.size(); ++i) {
       reflected[i].id = beam.id + "." + std::to_string(i);
       reflected[i].parent = beam.id;
-      if (std::isfinite(beam.budget) && spawned > 0.0)
-        reflected[i].budget = std::max(0.0, beam.budget - 1.0) * magnitude(reflected[i].intensity) *
-                              measure(reflected[i], reflected[i].base()) / spawned;
+      if (std::isfinite(beam.budget))
+        reflected[i].budget = spawned > 0.0 ? std::max(0.0, beam.budget - 1.0) * magnitude(reflected[i].intensity) *
+                                                  measure(reflected[i], reflected[i].base()) / spawned
+                                            : 0.0;
     }
     if (observed) options_.on_split({beam, candidates, *observed, out.ledger, reflected, in_split});
     const std::uint64_t beams = beams_split_.fetch_add(1) + 1;

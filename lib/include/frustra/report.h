@@ -4,8 +4,9 @@
 //   "kernel": "double" | "filtered" | "exact",
 //   "predicates": {"calls", "filter_failures", "exact_zeros"},
 //   "beams": {"split", "quartered", "reflected", "refracted", "culled",
-//             "truncated", "fragments", "max_generation",
-//             "max_partition_correction", "seconds"}.
+//             "truncated", "over_budget", "fragments", "max_generation",
+//             "max_partition_correction", "seconds"}
+// ("over_budget": of the truncated, those the beam budget left untraced).
 // filter_failures counts the predicate calls the floating-point filter could
 // not certify: they went on to exact arithmetic, and mark where the scene's
 // degeneracies are.
