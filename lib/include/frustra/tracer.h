@@ -41,7 +41,8 @@ struct TraceOptions {
   // The wavelength bands a beam is split into where it meets dispersive glass.
   Bands bands = Bands::rgb();
   // A beam with more candidate triangles than this is quartered (up to
-  // max_subdivision times) before it is split: it keeps the per-beam work
+  // max_subdivision times) before it is split, where that makes the splits
+  // cheaper (see the light pass's quartering_pays): it keeps the per-beam work
   // bounded so that cost follows the visible fragments, not the scene size.
   int max_candidates = 24;
   int max_subdivision = 10;
