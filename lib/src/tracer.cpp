@@ -713,16 +713,17 @@ class LightPass {
     for (const FootprintDraft& d : drafts)
       out.footprints.push_back(&arena.add(d.record, beam.id, d.section, d.medium_entry ? &*d.medium_entry : nullptr,
                                           d.pieces));
-    // The children share what is left of the budget by the flux they carry.
-    double spawned = 0.0;
-    for (const Beam& c : reflected) spawned += magnitude(c.intensity) * measure(c, c.base());
     for (std::size_t i = 0; i < reflected.size(); ++i) {
       reflected[i].id = beam.id + "." + std::to_string(i);
       reflected[i].parent = beam.id;
-      if (std::isfinite(beam.budget))
-        reflected[i].budget = spawned > 0.0 ? std::max(0.0, beam.budget - 1.0) * magnitude(reflected[i].intensity) *
-                                                  measure(reflected[i], reflected[i].base()) / spawned
-                                            : 0.0;
+    }
+    if (std::isfinite(beam.budget)) {
+      // The children share what is left of the budget by the flux they carry.
+      std::vector<double> flux;
+      double spawned = 0.0;
+      for (const Beam& c : reflected) spawned += flux.emplace_back(magnitude(c.intensity) * measure(c, c.base()));
+      for (std::size_t i = 0; i < reflected.size(); ++i)
+        reflected[i].budget = spawned > 0.0 ? std::max(0.0, beam.budget - 1.0) * flux[i] / spawned : 0.0;
     }
     if (observed) options_.on_split({beam, candidates, *observed, out.ledger, reflected, in_split});
     const std::uint64_t beams = beams_split_.fetch_add(1) + 1;
