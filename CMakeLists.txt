@@ -21,7 +21,10 @@ if(FRUSTRA_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
+# The library's invariant checks (lib/src/dcheck.h): on wherever the
+# sanitizers are, off in release, where they would cost time and nothing else.
 if(FRUSTRA_SANITIZE)
+  add_compile_definitions(FRUSTRA_DCHECKS)
   # vptr: false positives inside CGAL (see shared/TOOLCHAIN.md).
   add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined -fno-sanitize=vptr)

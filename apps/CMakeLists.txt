@@ -5,8 +5,9 @@ target_link_libraries(frustra-render PRIVATE frustra::frustra CLI11::CLI11)
 target_compile_options(frustra-render PRIVATE -Wall -Wextra)
 install(TARGETS frustra-render RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
+# A developer's tool: the scene generator is internal, linked in statically.
 add_executable(frustra-fuzzgen frustra_fuzzgen.cpp)
-target_link_libraries(frustra-fuzzgen PRIVATE frustra::frustra CLI11::CLI11)
+target_link_libraries(frustra-fuzzgen PRIVATE frustra::internal CLI11::CLI11)
 target_compile_options(frustra-fuzzgen PRIVATE -Wall -Wextra)
 install(TARGETS frustra-fuzzgen RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 

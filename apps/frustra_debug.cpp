@@ -271,9 +271,10 @@ class TreeWriter {
 int main(int argc, char** argv) {
   CLI::App cli{"frustra-debug: the beam tree of a glTF scene's light pass as OBJ + MTL (each beam a closed\n"
                "polyhedron, grouped by generation and kind; footprints as polygons) and JSON (every beam's\n"
-               "numbers, the ledger at the top)."};
+               "numbers, the ledger at the top). On one thread by default: with more, the beams come out in\n"
+               "a different order each run."};
   std::string scene_path, obj_path, json_path, beam_id, pixel, camera, kinds_text = "primary,reflected,refracted,escaped";
-  int light = -1, threads = 1, width = 640;
+  int light = -1, width = 640;
   double escape_length = 0.0;
   bool quiet = false;
   cli.add_option("scene", scene_path, "glTF 2.0 scene (.gltf or .glb)")->required();
@@ -291,28 +292,8 @@ int main(int argc, char** argv) {
   cli.add_option("-c,--camera", camera, "camera for --pixel (default: the first)");
   cli.add_option("--escape-length", escape_length, "how far escaped parts are drawn (default: the scene's diagonal)")
       ->check(CLI::PositiveNumber);
-  std::string unit_name = "photometric", glass = "auto", kernel_name = "filtered";
-  cli.add_option("--light-units", unit_name, "photometric or radiometric (see frustra-render)")
-      ->check(CLI::IsMember({"photometric", "radiometric"}))->capture_default_str();
-  cli.add_option("--glass", glass, "auto or solid (see frustra-render)")->check(CLI::IsMember({"auto", "solid"}))
-      ->capture_default_str();
-  TraceOptions trace;
-  cli.add_option("--max-depth", trace.max_depth, "bounces after which a beam is truncated")
-      ->check(CLI::Range(0, 100000))->capture_default_str();
-  cli.add_option("--min-flux", trace.min_flux, "fraction of its light's flux below which a beam is culled")
-      ->check(CLI::Range(0.0, 1.0))->capture_default_str();
-  cli.add_option("--tolerance", trace.tolerance, "refraction tolerance (see frustra-render)")
-      ->check(CLI::PositiveNumber)->capture_default_str();
-  cli.add_option("--max-fragment-subdivision", trace.max_fragment_subdivision, "see frustra-render")
-      ->check(CLI::Range(0, 12))->capture_default_str();
-  int spectral = 0;
-  cli.add_option("--spectral", spectral, "wavelength bands for dispersive glass (see frustra-render)")
-      ->check(CLI::Range(3, 4096));
-  cli.add_option("--kernel", kernel_name, "filtered, exact or double (see frustra-render)")
-      ->check(CLI::IsMember({"double", "filtered", "exact"}))->capture_default_str();
-  cli.add_option("-t,--threads", threads, "worker threads (0: all cores); with more than one the beams come "
-                                          "out in a different order each run")
-      ->check(CLI::Range(0, 4096))->capture_default_str();
+  app::TraceCommandLine command(1);
+  command.add_to(cli);
   cli.add_flag("-q,--quiet", quiet, "no progress bar");
   if (const auto status = app::parse_command_line(cli, argc, argv)) return *status;
 
@@ -325,8 +306,7 @@ int main(int argc, char** argv) {
       sel.kinds.insert(k);
     }
     if (!beam_id.empty()) sel.beam = beam_id;
-    const LightUnits units = unit_name == "radiometric" ? LightUnits::Radiometric : LightUnits::Photometric;
-    Scene scene = load_gltf(scene_path, {units, glass == "solid"});
+    Scene scene = load_gltf(scene_path, command.load_options());
     for (const std::string& w : scene.warnings) std::cerr << "warning: " << w << "\n";
     if (light >= 0) {
       if (std::size_t(light) >= scene.lights.size())
@@ -334,9 +314,7 @@ int main(int argc, char** argv) {
                                     std::to_string(scene.lights.size()) + " lights");
       scene.lights = {scene.lights[std::size_t(light)]};
     }
-    trace.threads = threads;
-    trace.kernel = *parse_kernel(kernel_name);
-    trace.bands = spectral > 0 ? Bands::spectral(spectral) : default_bands(scene);
+    TraceOptions trace = command.trace_options(scene);
     if (escape_length <= 0.0) {
       const Bounds3 b = scene.bounds();
       escape_length = b.empty() ? 1.0 : std::max(glm::length(b.hi - b.lo), 1e-9);

@@ -2,7 +2,7 @@
 // same for the same seed and kind on every machine.
 #include "frustra/errors.h"
 #include "frustra/image_io.h"
-#include "frustra/scene_generator.h"
+#include "scene_generator.h"
 
 #include "command_line.h"
 

@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
                "Traces every light as triangular beams split exactly against the scene,\n"
                "then renders the camera's view to OpenEXR (linear sRGB radiance)."};
   std::string scene_path, exr_path, png_path, camera, ledger_path, pixels = "exact", camera_paths = "all";
-  int width = 640, spp = 16, edge_spp = 64, threads = 0;
+  int width = 640, spp = 16, edge_spp = 64;
   double exposure = 0.0;
   bool quiet = false;
   cli.add_option("scene", scene_path, "glTF 2.0 scene (.gltf or .glb)")->required();
@@ -55,68 +55,28 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"all", "direct"}))->capture_default_str();
   cli.add_option("-c,--camera", camera, "camera (glTF camera or node name); default: the first");
   cli.add_option("--ledger-json", ledger_path, "write the light ledger and the pass's statistics as JSON here");
-  cli.add_option("-t,--threads,--nthreads", threads, "worker threads (0: all cores)")
-      ->check(CLI::Range(0, 4096))->capture_default_str();
   cli.add_option("--exposure", exposure, "PNG exposure in stops (EXR is unaffected)")
       ->capture_default_str();
-  std::string unit_name = "photometric";
-  cli.add_option("--light-units", unit_name, "units of light intensities: photometric (glTF's cd "
-                                             "and lux, at 683 lm/W) or radiometric (W/sr, W/m^2)")
-      ->check(CLI::IsMember({"photometric", "radiometric"}))
-      ->capture_default_str();
-  frustra::TraceOptions trace;
-  cli.add_option("--max-depth", trace.max_depth, "bounces after which a beam is truncated")
-      ->check(CLI::Range(0, 100000))->capture_default_str();
-  cli.add_option("--min-flux", trace.min_flux, "fraction of its light's flux below which a beam is culled")
-      ->check(CLI::Range(0.0, 1.0))->capture_default_str();
-  cli.add_option("--max-beams", trace.max_beams,
-                 "beam budget: at most this many beams split per light (0: no limit); each beam may spend it in "
-                 "proportion to its flux, and what is left untraced is booked as truncated")
-      ->capture_default_str();
-  cli.add_option("--tolerance", trace.tolerance,
-                 "refraction: largest angle (radians) by which a refracted beam's corner rays may miss "
-                 "its fitted apex, and largest spread of its Fresnel factor or medium transmittance, "
-                 "before its fragment is subdivided")
-      ->check(CLI::PositiveNumber)->capture_default_str();
-  cli.add_option("--max-fragment-subdivision", trace.max_fragment_subdivision,
-                 "levels a glass fragment may be subdivided to meet --tolerance (each level quarters it)")
-      ->check(CLI::Range(0, 12))->capture_default_str();
-  std::string glass = "auto";
-  cli.add_option("--glass", glass, "auto: glass without KHR_materials_volume is a thin sheet; "
-                                   "solid: every glass material is a solid")
-      ->check(CLI::IsMember({"auto", "solid"}))->capture_default_str();
-  int spectral = 0;
-  bool rgb = false;
-  auto* spectral_opt = cli.add_option("--spectral", spectral,
-                                      "wavelength bands over 380-780 nm for dispersive glass (CIE 1931 "
-                                      "observer to linear sRGB); default 32 when the scene has dispersion")
-                           ->check(CLI::Range(3, 4096));
-  cli.add_flag("--rgb", rgb, "three bands at 650, 550 and 450 nm, one per channel (the default "
-                             "for scenes without dispersion)")
-      ->excludes(spectral_opt);
-  std::string kernel_name = "filtered";
-  cli.add_option("--kernel", kernel_name,
-                 "geometric kernel: filtered (exact predicates behind a float filter), exact (exact "
-                 "constructions in the splitter too, slower) or double (naive doubles, for comparison "
-                 "only: wrong on degenerate scenes)")
-      ->check(CLI::IsMember({"double", "filtered", "exact"}))->capture_default_str();
+  frustra::app::TraceCommandLine command(0);
+  command.add_to(cli);
+  frustra::TraceOptions& sharding = command.options();
   std::string shard_text;
   cli.add_option("--shard", shard_text, "K/N: trace only the K-th (from 0) of N deterministic parts of the "
                                         "primary beams; frustra-merge sums the parts' images and ledgers (a part samples every pixel at --spp, "
                                         "so that the parts sum to a render with --edge-spp 1)")
       ->check(CLI::Validator(
-          [&trace](std::string& text) -> std::string {
+          [&sharding](std::string& text) -> std::string {
             std::istringstream in(text);
             char slash = 0;
-            if (!(in >> trace.shard >> slash >> trace.shards) || slash != '/' || !in.eof() || trace.shards < 1 ||
-                trace.shard < 0 || trace.shard >= trace.shards)
+            if (!(in >> sharding.shard >> slash >> sharding.shards) || slash != '/' || !in.eof() ||
+                sharding.shards < 1 || sharding.shard < 0 || sharding.shard >= sharding.shards)
               return "expected K/N with 0 <= K < N";
             return "";
           },
           "K/N"));
   cli.add_flag("-q,--quiet", quiet, "no progress bars");
   if (const auto status = frustra::app::parse_command_line(cli, argc, argv)) return *status;
-  if (trace.shards > 1) {
+  if (sharding.shards > 1) {
     // Which pixels are edges depends on all the light, which no part sees.
     if (edge_option->count() > 0 && edge_spp > spp) {
       std::cerr << "error: --edge-spp cannot be used with --shard: the parts must sample alike to sum to the whole\n";
@@ -127,19 +87,12 @@ int main(int argc, char** argv) {
 
   try {
     const auto t_load = std::chrono::steady_clock::now();
-    const frustra::LightUnits units = unit_name == "radiometric" ? frustra::LightUnits::Radiometric
-                                                                 : frustra::LightUnits::Photometric;
-    const frustra::Scene scene = frustra::load_gltf(scene_path, {units, glass == "solid"});
+    const frustra::Scene scene = frustra::load_gltf(scene_path, command.load_options());
     for (const std::string& w : scene.warnings) std::cerr << "warning: " << w << "\n";
     const frustra::Camera& cam = scene.camera(camera);  // fail before the light pass
     const double load_s = seconds_since(t_load);
 
-    trace.threads = threads;
-    trace.kernel = *frustra::parse_kernel(kernel_name);
-    trace.bands = spectral > 0 ? frustra::Bands::spectral(spectral)
-                  : rgb        ? frustra::Bands::rgb()
-                               : frustra::default_bands(scene);
-    if (spectral == 0 && !rgb && trace.bands.size() != 3) spectral = int(trace.bands.size());
+    frustra::TraceOptions trace = command.trace_options(scene);
     frustra::app::ProgressBar light_bar("light pass", !quiet, "beams split");
     // A tree this large takes minutes: say so while there is time to choose.
     constexpr std::uint64_t kLargeTree = 2000000;
@@ -153,7 +106,6 @@ int main(int argc, char** argv) {
     };
     const frustra::LightTransport transport = frustra::trace_lights(scene, trace);
     light_bar.finish();
-    for (const std::string& w : transport.stats.warnings) std::cerr << "warning: " << w << "\n";
     if (transport.stats.over_budget > 0) {
       const frustra::LedgerEntry e = transport.ledger.total();
       std::fprintf(stderr,
@@ -171,8 +123,9 @@ int main(int argc, char** argv) {
     render.exact_direct_view = pixels == "exact";
     render.specular_view = camera_paths == "all";
     render.camera = camera;
-    render.threads = threads;
+    render.threads = trace.threads;
     render.kernel = trace.kernel;
+    render.bands = trace.bands;
     int nx, ny;
     frustra::sample_grid(spp, nx, ny);
     if (nx * ny != spp)
@@ -208,7 +161,7 @@ int main(int argc, char** argv) {
                  (unsigned long long)st.subdivided, (unsigned long long)st.reflected,
                  (unsigned long long)st.refracted, st.max_generation, (unsigned long long)st.fragments,
                  transport.footprints.size(), load_s, st.seconds, cam_s, film.width, film.height,
-                 nx * ny, edges, spectral > 0 ? (std::to_string(spectral) + " spectral bands").c_str() : "rgb bands");
+                 nx * ny, edges, command.bands_name(trace).c_str());
     std::fprintf(stderr,
                  "predicates (%s kernel): %llu calls, %llu past the float filter to exact "
                  "arithmetic, %llu exactly zero; largest partition correction %.1e\n",

@@ -20,8 +20,8 @@
 // under each kernel: a user's asset that renders oddly or crashes, checked
 // split by split.
 #include "frustra/gltf_loader.h"
-#include "frustra/scene_generator.h"
-#include "frustra/splitter.h"
+#include "scene_generator.h"
+#include "splitter.h"
 #include "frustra/tracer.h"
 
 #include <CLI/CLI.hpp>

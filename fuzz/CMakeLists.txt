@@ -2,7 +2,7 @@
 # -fsanitize=fuzzer-no-link,address,undefined (see the top-level CMakeLists).
 function(frustra_fuzz_target name)
   add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE frustra::frustra)
+  target_link_libraries(${name} PRIVATE frustra::internal)
   target_compile_options(${name} PRIVATE -Wall -Wextra)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
 endfunction()

@@ -6,7 +6,7 @@
 // NaN or infinite, and each split's parts add up to its beam (1e-6: child beams
 // can be slivers, whose rounding the tracer corrects and reports).
 #include "frustra/gltf_loader.h"
-#include "frustra/scene_generator.h"
+#include "scene_generator.h"
 #include "frustra/tracer.h"
 
 #include <cmath>

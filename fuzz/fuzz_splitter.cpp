@@ -8,7 +8,7 @@
 // than a rounding-sized sliver (1e-12 of the beam). With exact constructions
 // (exact_partition_defect): the parts lie in the beam and are pairwise
 // disjoint, exactly.
-#include "frustra/splitter.h"
+#include "splitter.h"
 #include "grid_bytes.h"
 
 #include <algorithm>

@@ -20,15 +20,17 @@ add_executable(frustra_tests
   real_asset_test.cpp
   scene_generator_test.cpp
   debug_test.cpp
-  shard_test.cpp)
+  shard_test.cpp
+  bvh_test.cpp)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(tinyobjloader CONFIG REQUIRED)
 # CGAL: the predicates' exact stage is checked against its exact predicate.
 find_package(CGAL 5.5 REQUIRED)
-target_link_libraries(frustra_tests PRIVATE frustra::frustra GTest::gtest_main nlohmann_json::nlohmann_json
+# The internal build: the tests check the splitter, the predicates and their
+# arithmetic directly, through the library's internal headers.
+target_link_libraries(frustra_tests PRIVATE frustra::internal GTest::gtest_main nlohmann_json::nlohmann_json
   tinyobjloader::tinyobjloader_double CGAL::CGAL)
-# The library's internal headers too, for unit tests of its arithmetic.
-target_include_directories(frustra_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/lib/src)
+target_include_directories(frustra_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(frustra_tests PRIVATE -Wall -Wextra)
 target_compile_definitions(frustra_tests PRIVATE FRUSTRA_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
   FRUSTRA_RENDER_BIN="$<TARGET_FILE:frustra-render>" FRUSTRA_DEBUG_BIN="$<TARGET_FILE:frustra-debug>"

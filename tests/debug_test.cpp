@@ -3,7 +3,7 @@
 // closed, consistently oriented, of positive volume; footprints on their
 // receivers' planes; --beam and --pixel select exactly the right beams.
 #include "frustra/gltf_loader.h"
-#include "frustra/scene_generator.h"
+#include "scene_generator.h"
 #include "frustra/image_io.h"
 
 #include <gtest/gtest.h>

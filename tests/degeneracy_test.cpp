@@ -7,7 +7,7 @@
 // floor: its flux times the floor's solid angle), the deposited flux must match
 // it: light through a shared edge counted twice or not at all would show.
 // Last, the same scenes under the double kernel, to show what it breaks.
-#include "frustra/splitter.h"
+#include "splitter.h"
 #include "frustra/tracer.h"
 #include "support/reference.h"
 #include "support/scene_builder.h"

@@ -3,7 +3,7 @@
 // it parallel), so these checks are analytic to rounding.
 #include "frustra/camera.h"
 #include "frustra/lights.h"
-#include "frustra/optics.h"
+#include "surface_optics.h"
 #include "frustra/renderer.h"
 #include "frustra/tracer.h"
 #include "support/reference.h"

@@ -2,6 +2,7 @@
 // formula, and the prism of shared/refs, whose note says by Snell's law where
 // light of 450, 550 and 650 nm through the prism's centre meets the screen.
 #include "frustra/gltf_loader.h"
+#include "frustra/renderer.h"
 #include "frustra/tracer.h"
 #include "support/scene_builder.h"
 
@@ -15,7 +16,11 @@
 namespace frustra {
 namespace {
 
+using testing::add_camera;
 using testing::add_material;
+using testing::add_outward;
+using testing::add_point_light;
+using testing::add_quad;
 using testing::data_dir;
 
 TEST(Bands, ColoursAddUpToWhite) {
@@ -140,6 +145,91 @@ TEST(Dispersion, PrismSendsEachBandWhereSnellsLawDoes) {
     }
     previous = landed;
   }
+}
+
+// The camera sees dispersion as the light pass makes it: a camera ray meeting
+// dispersive glass is followed band by band, each refracted with its band's
+// ior. With the three rgb bands (one channel each), every channel of the view
+// through a dispersive prism is then that channel of the view through a plain
+// prism of that band's ior, light pass included: the prism seen through
+// itself shows its colours.
+struct PrismView {
+  Scene scene;
+  Film film;
+};
+
+PrismView view_through_prism(double ior, double dispersion) {
+  PrismView v;
+  Scene& s = v.scene;
+  // A far backdrop of glowing and dark vertical stripes, lit faintly through
+  // the prism by a point light beside the camera.
+  const int bright = add_material(s, Spectrum(0.5));
+  s.materials[bright].emission = Spectrum(1.0);
+  const int dark = add_material(s, Spectrum(0.5));
+  for (int i = 0; i < 30; ++i) {
+    const double x0 = -45.0 + 3.0 * i, x1 = x0 + 3.0;
+    add_quad(s, {x0, -20, -20}, {x1, -20, -20}, {x1, 20, -20}, {x0, 20, -20}, i % 2 ? dark : bright);
+  }
+  const int glass = add_material(s, Spectrum(1.0), MaterialKind::Glass);
+  s.materials[glass].thin_walled = false;
+  s.materials[glass].ior = ior;
+  s.materials[glass].dispersion = dispersion;
+  // A prism along y, apex towards the camera.
+  const Vec3 a{-0.6, 0, -0.4}, b{0.6, 0, -0.4}, c{0, 0, 0.5}, up{0, 1.2, 0}, inside{0, 0, -0.1};
+  add_outward(s, a - up, b - up, c - up, inside, glass);
+  add_outward(s, a + up, b + up, c + up, inside, glass);
+  for (const auto& [p, q] : {std::pair{a, b}, std::pair{b, c}, std::pair{c, a}}) {
+    add_outward(s, p - up, q - up, q + up, inside, glass);
+    add_outward(s, p - up, q + up, p + up, inside, glass);
+  }
+  add_point_light(s, {0.4, 0.5, 3.0}, Spectrum(20.0));
+  add_camera(s, {0, 0, 3}, {0, 0, 0}, 0.6, 1.0);
+  s.finalise();
+  TraceOptions trace;
+  trace.bands = Bands::rgb();
+  trace.threads = 2;
+  // Bands are culled as parts of the beam they came from (Beam::share), so
+  // that culling differs from a plain prism's by up to min_flux of the light:
+  // nothing is culled here, and the tree ends at the depth cap.
+  trace.min_flux = 0.0;
+  trace.max_depth = 4;
+  const LightTransport t = trace_lights(s, trace);
+  EXPECT_LE(t.ledger.total().rel_imbalance(), 1e-12);
+  RenderOptions render;
+  render.width = 40;
+  render.spp = 4;
+  render.edge_spp = 4;  // which pixels are edges depends on the paths a sample takes
+  render.bands = Bands::rgb();
+  render.threads = 2;
+  v.film = render_camera(s, FootprintIndex(t.footprints, s.triangles), render);
+  return v;
+}
+
+TEST(Dispersion, CameraSeesEachBandRefractedWithItsIor) {
+  const double ior = 1.5, dispersion = 20.0 / 10.0;  // Abbe number 10: a wide spectrum
+  const PrismView dispersive = view_through_prism(ior, dispersion);
+  const Bands rgb = Bands::rgb();
+  std::vector<PrismView> plain;
+  for (int c = 0; c < 3; ++c)
+    plain.push_back(view_through_prism(dispersive.scene.materials[2].ior_at(rgb.wavelength[c]), 0.0));
+  const Film& f = dispersive.film;
+  int coloured = 0, differ = 0;
+  for (int y = 0; y < f.height; ++y)
+    for (int x = 0; x < f.width; ++x) {
+      const Spectrum d = f.at(x, y);
+      for (int c = 0; c < 3; ++c) {
+        const double want = plain[c].film.at(x, y)[c];
+        EXPECT_NEAR(d[c], want, 1e-9 * std::max(1.0, std::abs(want))) << x << "," << y << " channel " << c;
+      }
+      // The plain prisms disagree where the backdrop's edge is seen through
+      // the prism (so the test can tell the bands apart), and the dispersive
+      // prism shows colour there.
+      if (std::abs(plain[0].film.at(x, y).x - plain[2].film.at(x, y).x) > 0.05) ++differ;
+      if (std::max({d.x, d.y, d.z}) > 0.1 && std::min({d.x, d.y, d.z}) < 0.5 * std::max({d.x, d.y, d.z}))
+        ++coloured;
+    }
+  EXPECT_GE(differ, 8);
+  EXPECT_GE(coloured, 8);
 }
 
 }  // namespace

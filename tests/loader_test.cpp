@@ -8,6 +8,8 @@
 #include <sstream>
 
 #include <algorithm>
+#include <cctype>
+#include <cmath>
 #include <random>
 
 namespace frustra {
@@ -150,17 +152,57 @@ TEST(Loader, BadInputNamesFileAndElement) {
 }
 
 // Arbitrary bytes never crash the loader: they load or throw SceneError.
-TEST(Loader, GarbageNeverCrashes) {
-  const std::string base = R"({"asset":{"version":"2.0"},"meshes":[{"primitives":[{"attributes":{"POSITION":0},"indices":1}]}]})";
+// A valid file with a few bytes changed either loads (a scene with its light,
+// camera and finalised triangles) or throws a SceneError that names the file;
+// nothing else escapes, and nothing crashes.
+TEST(Loader, GarbageIsAnErrorNamingTheFileOrAScene) {
+  std::ifstream in(data_dir() + "/bad/valid_minimal.gltf");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string base = ss.str();
+  ASSERT_NO_THROW(load_gltf_from_memory(base, "garbage.gltf", data_dir() + "/bad"));
+  std::vector<std::size_t> digits;  // where a change keeps the JSON valid and alters a value
+  for (std::size_t i = 0; i < base.size(); ++i)
+    if (std::isdigit(static_cast<unsigned char>(base[i]))) digits.push_back(i);
   std::mt19937_64 rng(5);
+  int loaded = 0, refused = 0;
   for (int k = 0; k < 300; ++k) {
     std::string bytes = base;
-    for (int m = 0; m < 3; ++m) bytes[rng() % bytes.size()] = char(rng() % 128);
+    for (int m = 0; m < 3; ++m) {
+      if (k % 2) bytes[digits[rng() % digits.size()]] = "0123456789"[rng() % 10];  // values
+      else bytes[rng() % bytes.size()] = char(rng() % 128);                         // syntax
+    }
     try {
-      load_gltf_from_memory(bytes, "garbage.gltf", ".");
-    } catch (const SceneError&) {
+      const Scene s = load_gltf_from_memory(bytes, "garbage.gltf", data_dir() + "/bad");
+      ++loaded;
+      EXPECT_FALSE(s.lights.empty()) << k;
+      EXPECT_TRUE(s.finalised()) << k;
+      for (const Triangle& t : s.triangles)
+        for (const Vec3& v : t.v) EXPECT_TRUE(std::isfinite(v.x + v.y + v.z)) << k;
+    } catch (const SceneError& e) {
+      ++refused;
+      EXPECT_EQ(std::string(e.what()).rfind("garbage.gltf: ", 0), 0u) << k << ": " << e.what();
     }
   }
+  // Both outcomes occur: the changes hit the JSON's syntax and its values.
+  EXPECT_GT(loaded, 10);
+  EXPECT_GT(refused, 10);
+}
+
+// What tinygltf's reader warns of reaches the scene's warnings, naming the file.
+TEST(Loader, ReaderWarningsAreShown) {
+  std::ifstream in(data_dir() + "/bad/valid_minimal.gltf");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string bytes = ss.str();
+  const std::size_t at = bytes.rfind('}');
+  ASSERT_NE(at, std::string::npos);
+  bytes.insert(at, R"(, "images": [{"uri": "no_such_image.png"}])");
+  const Scene s = load_gltf_from_memory(bytes, "missing_image.gltf", data_dir() + "/bad");
+  bool shown = false;
+  for (const std::string& w : s.warnings)
+    shown |= w.rfind("missing_image.gltf: glTF reader: ", 0) == 0 && w.find("image[0]") != std::string::npos;
+  EXPECT_TRUE(shown);
 }
 
 // Found by the loader fuzzer: a light index far outside int's range, and an

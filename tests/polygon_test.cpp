@@ -1,4 +1,5 @@
 #include "frustra/polygon.h"
+#include "predicate_state.h"
 
 #include <CGAL/Gmpq.h>
 #include <gtest/gtest.h>

@@ -1,6 +1,7 @@
 #include "frustra/predicates.h"
 
 #include "double_word.h"  // internal: the exact stage's arithmetic
+#include "predicate_state.h"
 #include "exact_sum.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>

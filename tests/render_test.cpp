@@ -78,12 +78,28 @@ TEST(Render, NoCracksBetweenSharedEdgesAndTJunctions) {
   const Film fa = render_scene(coarse, 96, 9), fb = render_scene(fine, 96, 9);
   ASSERT_EQ(fa.pixels.size(), fb.pixels.size());
   std::size_t lit = 0;
-  for (std::size_t i = 0; i < fa.pixels.size(); ++i)
-    for (int c = 0; c < 3; ++c) {
+  for (std::size_t i = 0; i < fa.pixels.size(); ++i) {
+    for (int c = 0; c < 3; ++c)
       ASSERT_NEAR(fb.pixels[i][c], fa.pixels[i][c], 1e-9 * fa.pixels[i][c]) << "pixel " << i;
-      lit += fa.pixels[i][c] > 0.0;
-    }
-  EXPECT_GT(lit, fa.pixels.size());  // most pixels see the floor
+    lit += fa.pixels[i].x > 0.0 && fa.pixels[i].y > 0.0 && fa.pixels[i].z > 0.0;
+  }
+  EXPECT_GT(lit, fa.pixels.size() / 2);  // most pixels see the lit floor
+}
+
+// A scene whose triangles changed after (or without) finalise() has no BVH
+// over them: the passes refuse it rather than let every beam escape.
+TEST(Render, UnfinalisedSceneIsAnError) {
+  Scene s = floor_scene(false);
+  const FootprintList nothing;
+  const FootprintIndex none(nothing, s.triangles);
+  EXPECT_NO_THROW(trace_lights(s));
+  add_quad(s, {-1, 1, -1}, {-1, 1, 1}, {1, 1, 1}, {1, 1, -1});
+  EXPECT_FALSE(s.finalised());
+  EXPECT_THROW(trace_lights(s), std::logic_error);
+  EXPECT_THROW(render_camera(s, none, RenderOptions{}), std::logic_error);
+  EXPECT_THROW(trace_lights(Scene{}), std::logic_error);
+  s.finalise();
+  EXPECT_NO_THROW(trace_lights(s));
 }
 
 // The same input gives the same image, whatever the number of threads.

@@ -1,5 +1,5 @@
 #include "frustra/gltf_loader.h"
-#include "frustra/scene_generator.h"
+#include "scene_generator.h"
 #include "frustra/tracer.h"
 
 #include <gtest/gtest.h>

@@ -1,6 +1,7 @@
 #include "frustra/bvh.h"
 #include "frustra/gltf_loader.h"
-#include "frustra/splitter.h"
+#include "predicate_state.h"
+#include "splitter.h"
 #include "frustra/tracer.h"
 #include "support/reference.h"
 #include "support/scene_builder.h"

@@ -1,5 +1,7 @@
 #include "frustra/beam_mesh.h"
 
+#include "floating_point.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -12,7 +14,7 @@ namespace {
 constexpr double kFlatShell = 1e-9;
 // And a shell no bigger than this many ulps of its coordinates is rounding
 // noise (a sliver part), not geometry.
-constexpr double kNoiseShell = 1024.0 * 2.220446049250313e-16;
+constexpr double kNoiseShell = 1024.0 * kDoubleEpsilon;
 
 // Where the ray of the beam through x meets the plane through o with normal n.
 Vec3 onto_plane(const Apex& apex, const Vec3& x, const Vec3& o, const Vec3& n) {

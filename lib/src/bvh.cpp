@@ -1,5 +1,7 @@
 #include "frustra/bvh.h"
 
+#include "dcheck.h"
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -49,6 +51,7 @@ bool hit_triangle(const Triangle& tri, const Ray& ray, int kx, int ky, int kz, d
 
 void Bvh::build(std::span<const Triangle> triangles) {
   nodes_.clear();
+  built_ = true;
   order_.resize(triangles.size());
   std::iota(order_.begin(), order_.end(), 0);
   if (triangles.empty()) return;
@@ -62,13 +65,15 @@ void Bvh::build(std::span<const Triangle> triangles) {
   // Binned surface area heuristic (Wald 2007) on the centroids; iterative, so
   // deep trees cannot overflow the stack. Every choice is on stored values, so
   // the tree is the same on every run.
-  struct Task { std::uint32_t node, begin, end; };
+  struct Task { std::uint32_t node, begin, end, depth; };
   std::vector<Task> stack;
   nodes_.push_back({});
-  stack.push_back({0, 0, std::uint32_t(triangles.size())});
+  stack.push_back({0, 0, std::uint32_t(triangles.size()), 0});
+  depth_ = 0;
   while (!stack.empty()) {
     const Task task = stack.back();
     stack.pop_back();
+    depth_ = std::max(depth_, task.depth);
     Bounds3 box, cbox;
     for (std::uint32_t i = task.begin; i < task.end; ++i) {
       box.extend(boxes[order_[i]]);
@@ -154,8 +159,8 @@ void Bvh::build(std::span<const Triangle> triangles) {
     nodes_[task.node].right = right;
     nodes_[task.node].count = 0;
     nodes_[task.node].axis = std::uint32_t(axis);
-    stack.push_back({right, mid, task.end});
-    stack.push_back({left, task.begin, mid});
+    stack.push_back({right, mid, task.end, task.depth + 1});
+    stack.push_back({left, task.begin, mid, task.depth + 1});
   }
 }
 
@@ -183,8 +188,16 @@ RayHit Bvh::intersect(std::span<const Triangle> triangles, const Ray& ray, doubl
     far_face[k] = 1 - near_face[k];
   }
   double t_best = t_max;
-  std::uint32_t stack[128];
-  int top = 0;
+  // Depth first, near child first: the stack never holds more than one node
+  // a level plus the one popped. A tree deeper than the fixed stack holds
+  // (degenerate centroid distributions under the SAH) gets one on the heap.
+  constexpr std::size_t kFixedStack = 128;
+  std::uint32_t fixed[kFixedStack];
+  std::vector<std::uint32_t> deep;
+  const std::size_t capacity = std::max<std::size_t>(kFixedStack, depth_ + 2);
+  if (capacity > kFixedStack) deep.resize(capacity);
+  std::uint32_t* stack = capacity > kFixedStack ? deep.data() : fixed;
+  std::size_t top = 0;
   stack[top++] = 0;
   while (top > 0) {
     const Node& node = nodes_[stack[--top]];
@@ -219,7 +232,8 @@ RayHit Bvh::intersect(std::span<const Triangle> triangles, const Ray& ray, doubl
           best = {tri, t, front};
         }
       }
-    } else if (top + 2 <= 128) {
+    } else {
+      FRUSTRA_DCHECK(top + 2 <= capacity, "BVH ray traversal: stack full");
       // Near child first (popped first), so that its hits prune the far one.
       const bool left_first = ray.dir[node.axis] >= 0.0;
       stack[top++] = left_first ? node.right : node.first;

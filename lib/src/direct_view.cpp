@@ -1,7 +1,8 @@
-#include "frustra/direct_view.h"
+#include "direct_view.h"
 
 #include "frustra/camera.h"
-#include "frustra/splitter.h"
+#include "splitter.h"
+#include "surface_optics.h"
 
 #include <algorithm>
 #include <cmath>
@@ -183,7 +184,7 @@ class TileView {
       });
       return;
     }
-    if (!f.front && !m.double_sided) return;  // the unlit side of a one-sided surface: black
+    if (surface_response(m, f.front) == SurfaceResponse::Absorbs) return;  // black
     if (m.emission != Spectrum(0.0))
       over_pixels(fragment_, [&](DirectPixel& p, const Polygon2& part) {
         Point2 c;
@@ -223,8 +224,11 @@ class TileView {
 }  // namespace
 
 bool integrated_exactly(const Material& material, bool front) {
-  if (!front && !material.double_sided && material.kind != MaterialKind::Glass) return true;  // unseen: black
-  return material.kind == MaterialKind::Diffuse && material.base_color_texture < 0;
+  switch (surface_response(material, front)) {
+    case SurfaceResponse::Absorbs: return true;  // black
+    case SurfaceResponse::Diffuse: return material.base_color_texture < 0;
+    default: return false;
+  }
 }
 
 void integrate_direct_view(const Scene& scene, const FootprintIndex& footprints, const Camera& camera,

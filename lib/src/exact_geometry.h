@@ -12,13 +12,14 @@
 #include "frustra/apex.h"
 #include "frustra/polygon.h"
 #include "frustra/predicates.h"
+#include "floating_point.h"
+#include "predicate_state.h"
 
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Interval_nt.h>
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <utility>
 #include <vector>
 
@@ -55,7 +56,7 @@ struct ExactGeometry {
   // can be far from the value.)
   static double rounded(const K::FT& x) {
     const std::pair<double, double> i = CGAL::to_interval(x);
-    if (i.second - i.first <= 4.0 * std::numeric_limits<double>::epsilon() * std::max(std::abs(i.first), std::abs(i.second)))
+    if (i.second - i.first <= 4.0 * kDoubleEpsilon * std::max(std::abs(i.first), std::abs(i.second)))
       return 0.5 * (i.first + i.second);
     return CGAL::to_double(x.exact());
   }

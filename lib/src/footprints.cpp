@@ -1,6 +1,6 @@
 #include "frustra/footprints.h"
 
-#include "frustra/optics.h"
+#include "surface_optics.h"
 
 #include "frustra/scene.h"
 

@@ -56,7 +56,8 @@ class Loader {
   Loader(const std::string& name, const LoadOptions& options, const DecodedImages& images)
       : name_(name), options_(options), images_(images) {}
 
-  Scene load(const tinygltf::Model& model);
+  // The scene of `model`; `reader_warnings` are tinygltf's, a line each.
+  Scene load(const tinygltf::Model& model, const std::string& reader_warnings);
 
  private:
   [[noreturn]] void fail(const std::string& element, const std::string& what) const {
@@ -662,9 +663,16 @@ void Loader::load_mesh(int mesh, const Mat4& world, int node) {
   }
 }
 
-Scene Loader::load(const tinygltf::Model& model) {
+Scene Loader::load(const tinygltf::Model& model, const std::string& reader_warnings) {
   m_ = &model;
   scene_.source = name_;
+  // What tinygltf's reader noticed (an external file it could not read, ...),
+  // a line each.
+  std::istringstream lines(reader_warnings);
+  for (std::string line; std::getline(lines, line);) {
+    while (!line.empty() && line.back() == ' ') line.pop_back();
+    if (!line.empty()) warn("glTF reader: " + line);
+  }
   check_extensions();
   load_materials();
   load_lights();
@@ -764,7 +772,7 @@ Scene load_gltf_from_memory(const std::string& bytes, const std::string& name,
     throw SceneError(name + ": not a valid glTF file: " + (err.empty() ? "parse error" : err));
   }
   Loader loader(name, options, images);
-  return loader.load(model);
+  return loader.load(model, warn);
 }
 
 Scene load_gltf(const std::string& path, const LoadOptions& options) {

@@ -1,5 +1,5 @@
 // The points a split has constructed on planes, for the predicates (see
-// OnPlaneScope, predicates.h): a hash set of (plane, point), the plane in a
+// OnPlaneScope, predicate_state.h): a hash set of (plane, point), the plane in a
 // canonical form so that its flip, a neighbour's copy, finds it too. Open
 // addressing with linear probing; emptied in constant time by a generation
 // count, since one is reused for every split a thread does.

@@ -1,6 +1,8 @@
 #include "frustra/polygon.h"
 
 #include "convex_split.h"
+#include "dcheck.h"
+#include "predicate_state.h"
 #include "rounded_geometry.h"
 
 #include <algorithm>
@@ -33,6 +35,14 @@ ConvexPolygon clip(const ConvexPolygon& poly, const PointPlane& plane) {
 
 void normalise_against(ConvexPolygon& poly, const Apex& apex) {
   normalise_polygon<RoundedGeometry>(poly, apex);
+  if constexpr (kDchecks) {
+    const UncountedPredicates uncounted;
+    const std::size_t n = poly.v.size();
+    for (std::size_t i = 0; i < n; ++i)
+      FRUSTRA_DCHECK(orient3d(apex, poly.v[i], poly.v[(i + 1) % n], poly.v[(i + 2) % n]) == Sign::Positive ||
+                         active_kernel() == Kernel::Double,
+                     "a normalised polygon is not strictly convex");
+  }
 }
 
 void orient_positive(ConvexPolygon& poly, const Apex& apex) {

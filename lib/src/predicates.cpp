@@ -14,6 +14,8 @@
 #include "frustra/kernel.h"
 
 #include "double_word.h"
+#include "floating_point.h"
+#include "predicate_state.h"
 #include "exact_sum.h"
 #include "on_plane_memo.h"
 
@@ -32,8 +34,8 @@ using double_word::two_sum;
 
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 
-// Half an ulp of 1.0, Shewchuk's "epsilon".
-constexpr double kEps = 1.1102230246251565e-16;
+// Shewchuk's "epsilon": half an ulp of 1.0.
+constexpr double kEps = kUnitRoundoff;
 constexpr double kO3dBound = (7.0 + 56.0 * kEps) * kEps;
 constexpr double kO2dBound = (3.0 + 16.0 * kEps) * kEps;
 // Below this magnitude products may underflow and the bound is void.

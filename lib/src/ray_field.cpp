@@ -1,4 +1,4 @@
-#include "frustra/ray_field.h"
+#include "ray_field.h"
 
 #include <algorithm>
 #include <cmath>

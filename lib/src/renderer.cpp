@@ -1,8 +1,9 @@
 #include "frustra/renderer.h"
 
 #include "frustra/camera.h"
-#include "frustra/direct_view.h"
-#include "frustra/optics.h"
+#include "direct_view.h"
+#include "frustra/tracer.h"
+#include "surface_optics.h"
 
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
@@ -36,66 +37,104 @@ std::uint64_t surface_key(const Triangle& tri) {
   return h;
 }
 
-// Radiance reaching the camera along `ray`: light -> (mirror | glass)* ->
-// diffuse surface -> (mirror | glass)* -> camera. Glass splits the ray into
-// its Fresnel-weighted reflection and refraction; inside an attenuating solid
-// (`medium`) each segment is weighted by its Beer-Lambert transmittance.
-// `signature` gathers what the ray met: the surfaces it hit and the light it
-// found (FootprintIndex::irradiance). `first`, if given, gets the ray's first
-// hit; without `through_specular`, a ray whose first hit is a mirror or glass
-// brings nothing (RenderOptions::specular_view).
-Spectrum radiance(const Scene& scene, const FootprintIndex& footprints, Ray ray, Spectrum weight,
-                  int bounces, int from, const Material* medium, std::uint64_t& signature,
-                  RayHit* first = nullptr, bool through_specular = true) {
-  for (; bounces <= kMaxCameraBounces && std::max({weight.x, weight.y, weight.z}) >= kMinCameraWeight;
-       ++bounces) {
-    const RayHit hit = scene.bvh.intersect(scene.triangles, ray, 0.0, 1e300, from);
-    if (first) *first = hit, first = nullptr;
-    if (!hit) return Spectrum(0.0);
-    if (bounces == 0 && !through_specular &&
-        scene.materials[scene.triangles[hit.triangle].material].kind != MaterialKind::Diffuse)
-      return Spectrum(0.0);  // black, and alike all over
-    signature = signature * 0x100000001b3ull + surface_key(scene.triangles[hit.triangle]);
-    if (medium) weight *= transmittance(medium->extinction(), hit.t * glm::length(ray.dir));
-    const Triangle& tri = scene.triangles[hit.triangle];
-    const Material& mat = scene.materials[tri.material];
-    const bool glass = mat.kind == MaterialKind::Glass;
-    if (!hit.front && !mat.double_sided && !glass) return Spectrum(0.0);
-    const Vec3 x = ray.origin + ray.dir * hit.t;
-    const Vec3 n = tri.normal();
-    if (mat.kind == MaterialKind::Mirror) {
-      weight *= mat.base_color;
-      ray = {x, reflect(ray.dir, n)};
-      from = hit.triangle;
-      continue;
-    }
-    if (glass) {
-      const Vec3 d = glm::normalize(ray.dir);
-      const Vec3 facing = glm::normalize(hit.front ? n : -n);
-      const double cos_i = -glm::dot(d, facing);
-      if (mat.thin_walled) {
-        const double r = fresnel_thin_sheet(cos_i, mat.ior);
-        const Spectrum reflected =
-            radiance(scene, footprints, {x, reflect(d, n)}, weight * r, bounces + 1, hit.triangle, medium, signature);
-        return reflected + radiance(scene, footprints, {x, d}, weight * (1.0 - r), bounces + 1, hit.triangle, medium, signature);
+// A camera ray on its way back towards the light: where it goes, what it
+// carries back, what it is in.
+struct CameraRay {
+  Ray ray;
+  Spectrum weight{1.0};
+  int bounces = 0;
+  int from = -1;    // the triangle it leaves, not to be hit again
+  int medium = -1;  // the material whose volume it travels through; -1 in air
+  int band = -1;    // the wavelength band it follows once dispersed; -1 before
+};
+
+// Radiance reaching the camera along camera rays: light -> (mirror | glass)*
+// -> diffuse surface -> (mirror | glass)* -> camera. What a surface does to a
+// ray is what it does to the light pass's beams (surface_optics.h): glass
+// splits the ray into its Fresnel-weighted reflection and refraction, with
+// the ior of the ray's band; a ray meeting dispersive glass is followed band
+// by band from there, each carrying its band's colour, so that a prism seen
+// through itself shows its colours. Inside an attenuating solid each segment
+// is weighted by its Beer-Lambert transmittance.
+class CameraPaths {
+ public:
+  CameraPaths(const Scene& scene, const FootprintIndex& footprints, const Bands& bands)
+      : scene_(scene), footprints_(footprints), bands_(bands) {}
+
+  // `signature` gathers what the ray met: the surfaces it hit and the light it
+  // found (FootprintIndex::irradiance). `first`, if given, gets the ray's
+  // first hit; without `through_specular`, a ray whose first hit is a mirror
+  // or glass brings nothing (RenderOptions::specular_view).
+  Spectrum radiance(CameraRay r, std::uint64_t& signature, RayHit* first = nullptr,
+                    bool through_specular = true) const {
+    for (; r.bounces <= kMaxCameraBounces && std::max({r.weight.x, r.weight.y, r.weight.z}) >= kMinCameraWeight;
+         ++r.bounces) {
+      const RayHit hit = scene_.bvh.intersect(scene_.triangles, r.ray, 0.0, 1e300, r.from);
+      if (first) *first = hit, first = nullptr;
+      if (!hit) return Spectrum(0.0);
+      const Triangle& tri = scene_.triangles[hit.triangle];
+      const Material& mat = scene_.materials[tri.material];
+      if (r.bounces == 0 && !through_specular && mat.kind != MaterialKind::Diffuse)
+        return Spectrum(0.0);  // black, and alike all over
+      signature = signature * 0x100000001b3ull + surface_key(tri);
+      if (r.medium >= 0)
+        r.weight *= transmittance(scene_.materials[r.medium].extinction(), hit.t * glm::length(r.ray.dir));
+      const Vec3 x = r.ray.origin + r.ray.dir * hit.t;
+      switch (surface_response(mat, hit.front)) {
+        case SurfaceResponse::Absorbs:
+          return Spectrum(0.0);
+        case SurfaceResponse::Mirror:
+          r.weight *= mat.base_color;
+          r.ray = {x, reflect(r.ray.dir, tri.normal())};
+          r.from = hit.triangle;
+          continue;
+        case SurfaceResponse::Dielectric:
+          return through_glass(r, hit, x, signature);
+        case SurfaceResponse::Diffuse:
+          return r.weight * (mat.emission + scene_.albedo(hit.triangle, x) / kPi *
+                                                footprints_.irradiance(scene_, hit.triangle, x, hit.front,
+                                                                       &signature));
       }
-      const double n1 = hit.front ? 1.0 : mat.ior, n2 = hit.front ? mat.ior : 1.0;
-      const double r = fresnel_dielectric(cos_i, n1, n2);
-      const std::optional<Vec3> t = refract(d, facing, n1, n2);
-      const Spectrum reflected =
-          radiance(scene, footprints, {x, reflect(d, n)}, weight * r, bounces + 1, hit.triangle, medium, signature);
-      if (!t) return reflected;
-      // Refraction through the front enters the solid, through the back leaves it.
-      const Material* beyond = hit.front && mat.attenuates() ? &mat : nullptr;
-      return reflected + radiance(scene, footprints, {x, *t}, weight * (1.0 - r), bounces + 1, hit.triangle, beyond, signature);
     }
-    Spectrum l = mat.emission;
-    if (mat.kind == MaterialKind::Diffuse)
-      l += scene.albedo(hit.triangle, x) / kPi * footprints.irradiance(scene, hit.triangle, x, hit.front, &signature);
-    return weight * l;
+    return Spectrum(0.0);
   }
-  return Spectrum(0.0);
-}
+
+ private:
+  Spectrum through_glass(const CameraRay& r, const RayHit& hit, const Vec3& x, std::uint64_t& signature) const {
+    const Triangle& tri = scene_.triangles[hit.triangle];
+    const Material& mat = scene_.materials[tri.material];
+    if (splits_into_bands(mat, r.band)) {
+      Spectrum l(0.0);
+      for (std::size_t k = 0; k < bands_.size(); ++k) {
+        CameraRay banded = r;
+        banded.band = int(k);
+        banded.weight *= bands_.colour[k];
+        l += through_glass(banded, hit, x, signature);
+      }
+      return l;
+    }
+    const Vec3 n = tri.normal();
+    const Vec3 d = glm::normalize(r.ray.dir);
+    const Interface glass(mat, n, hit.front, band_ior(mat, bands_, r.band));
+    const double f = glass.reflectance(d);
+    CameraRay next = r;
+    next.bounces = r.bounces + 1;
+    next.from = hit.triangle;
+    next.ray = {x, reflect(d, n)};
+    next.weight = r.weight * f;
+    const Spectrum reflected = radiance(next, signature);
+    const std::optional<Vec3> t = glass.transmitted(d);
+    if (!t) return reflected;
+    next.ray = {x, *t};
+    next.weight = r.weight * (1.0 - f);
+    next.medium = medium_beyond(r.medium, tri.material, mat, hit.front);
+    return reflected + radiance(next, signature);
+  }
+
+  const Scene& scene_;
+  const FootprintIndex& footprints_;
+  const Bands& bands_;
+};
 
 }  // namespace
 
@@ -106,6 +145,7 @@ void sample_grid(int spp, int& nx, int& ny) {
 
 Film render_camera(const Scene& scene, const FootprintIndex& footprints,
                    const RenderOptions& options, CameraStats* stats) {
+  scene.require_finalised("render_camera");
   const Camera& camera = scene.camera(options.camera);
   const int width = options.width, height = image_height(camera, width);
   const ImagePlane image(camera, width, height);
@@ -117,6 +157,8 @@ Film render_camera(const Scene& scene, const FootprintIndex& footprints,
   sample_grid(std::max(options.edge_spp, options.spp), ex, ey);
   const bool refine = ex * ey > nx * ny;
   Film film(width, height);
+  const Bands bands = options.bands ? *options.bands : default_bands(scene);
+  const CameraPaths paths(scene, footprints, bands);
   const int tiles_x = (width + kTile - 1) / kTile, tiles_y = (height + kTile - 1) / kTile;
   std::atomic<int> tiles_done{0};
   std::atomic<std::uint64_t> refined{0}, exact{0}, samples{0};
@@ -143,8 +185,7 @@ Film render_camera(const Scene& scene, const FootprintIndex& footprints,
           const double x = i + (sx + 0.5) / sx_count, y = j + (sy + 0.5) / sy_count;
           std::uint64_t signature = 0;
           RayHit first;
-          const Spectrum l = radiance(scene, footprints, image.ray(x, y), Spectrum(1.0),
-                                      0, -1, nullptr, signature, &first, options.specular_view);
+          const Spectrum l = paths.radiance({image.ray(x, y)}, signature, &first, options.specular_view);
           if (options.exact_direct_view &&
               (!first || integrated_exactly(scene.materials[scene.triangles[first.triangle].material], first.front)))
             continue;
@@ -175,8 +216,8 @@ Film render_camera(const Scene& scene, const FootprintIndex& footprints,
           // A sliver of the pixel every sample missed: the ray through its
           // largest part's centroid stands for it.
           std::uint64_t signature = 0;
-          rest = radiance(scene, footprints, image.ray(d.rest_point.x, d.rest_point.y),
-                          Spectrum(1.0), 0, -1, nullptr, signature, nullptr, options.specular_view);
+          rest = paths.radiance({image.ray(d.rest_point.x, d.rest_point.y)}, signature, nullptr,
+                                options.specular_view);
           ++tile_samples;
         }
         film.at(i, j) = d.exact + rest * d.rest;

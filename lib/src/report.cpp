@@ -18,6 +18,7 @@ std::string report_json(const LightTransport& transport, const TraceOptions& opt
                 {"culled", s.culled},
                 {"truncated", s.truncated},
                 {"over_budget", s.over_budget},
+                {"inside_out", s.inside_out},
                 {"fragments", s.fragments},
                 {"max_generation", s.max_generation},
                 {"max_partition_correction", s.max_partition_error},

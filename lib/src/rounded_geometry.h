@@ -10,6 +10,8 @@
 #include "frustra/predicates.h"
 
 #include "exact_constructions.h"
+#include "floating_point.h"
+#include "predicate_state.h"
 
 #include <algorithm>
 #include <array>
@@ -72,7 +74,7 @@ struct RoundedGeometry {
     // 4 eps per term; 10 eps covers both with room.
     const Vec3 N(std::abs(A.y * B.z) + std::abs(A.z * B.y), std::abs(A.z * B.x) + std::abs(A.x * B.z),
                  std::abs(A.x * B.y) + std::abs(A.y * B.x));
-    const double error = 10.0 * kEpsilon * (glm::dot(N, glm::abs(dp_)) + glm::dot(N, glm::abs(dq_)));
+    const double error = 10.0 * kUnitRoundoff * (glm::dot(N, glm::abs(dp_)) + glm::dot(N, glm::abs(dq_)));
     const double gap = dp - dq;  // |dp| + |dq| when the rounded signs agree with the exact ones
     // (The Double kernel is plain doubles throughout, constructions included.)
     Vec3 x;
@@ -89,9 +91,6 @@ struct RoundedGeometry {
     if (x != p && x != q) remember_on_plane(plane.a, plane.b, plane.c, x);
     return x;
   }
-
- private:
-  static constexpr double kEpsilon = 1.1102230246251565e-16;  // half an ulp of 1
 };
 
 }  // namespace frustra

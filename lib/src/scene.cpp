@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace frustra {
 namespace {
@@ -21,6 +23,12 @@ double Light::falloff(const Vec3& unit_dir, const Vec3& axis) const {
   const double scale = 1.0 / std::max(kMinConeCosineGap, ci - co);
   const double t = std::clamp((glm::dot(unit_dir, axis) - co) * scale, 0.0, 1.0);
   return t * t;
+}
+
+void Scene::require_finalised(const char* pass) const {
+  if (!finalised())
+    throw std::logic_error(std::string(pass) + ": the scene " + (source.empty() ? "" : "'" + source + "' ") +
+                           "is not finalised (call Scene::finalise() once its triangles are final)");
 }
 
 Spectrum Light::flux() const {

@@ -1,4 +1,4 @@
-#include "frustra/scene_generator.h"
+#include "scene_generator.h"
 
 #include "frustra/math.h"
 

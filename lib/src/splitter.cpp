@@ -2,12 +2,13 @@
 // geometry policy of the kernel in force. Rounded geometry is instantiated
 // here; exact geometry in splitter_exact.cpp, the translation unit that pays for
 // CGAL's lazy exact kernel.
-#include "frustra/splitter.h"
+#include "splitter.h"
 
 #include "frustra/bvh.h"
 #include "frustra/kernel.h"
 
 #include "rounded_geometry.h"
+#include "predicate_state.h"
 #include "splitter_algorithm.h"
 
 #include <algorithm>

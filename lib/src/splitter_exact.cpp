@@ -1,7 +1,7 @@
 // The splitter with exact constructions (the Exact kernel), and the exact
 // partition referee. The only translation unit that instantiates CGAL's lazy
 // exact kernel.
-#include "frustra/splitter.h"
+#include "splitter.h"
 
 #include "exact_geometry.h"
 #include "splitter_algorithm.h"

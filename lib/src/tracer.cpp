@@ -6,9 +6,12 @@
 #include "frustra/tracer.h"
 
 #include "frustra/lights.h"
-#include "frustra/optics.h"
-#include "frustra/ray_field.h"
-#include "frustra/splitter.h"
+#include "ray_field.h"
+#include "splitter.h"
+#include "floating_point.h"
+#include "dcheck.h"
+#include "predicate_state.h"
+#include "surface_optics.h"
 
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/global_control.h>
@@ -20,7 +23,6 @@
 #include <chrono>
 #include <functional>
 #include <iterator>
-#include <mutex>
 #include <stdexcept>
 
 namespace frustra {
@@ -30,6 +32,7 @@ namespace {
 // a channel (colours outside the sRGB gamut), so the channels' magnitudes add.
 double magnitude(const Spectrum& s) { return std::abs(s.x) + std::abs(s.y) + std::abs(s.z); }
 
+// What the light pass made of a beam and everything it spawned.
 struct BeamResult {
   std::vector<const Footprint*> footprints;  // in the light pass's arenas
   LedgerEntry ledger;
@@ -43,21 +46,7 @@ struct BeamResult {
                            std::make_move_iterator(o.footprints.end()));
     std::vector<const Footprint*>().swap(o.footprints);
     ledger += o.ledger;
-    stats.beams += o.stats.beams;
-    stats.subdivided += o.stats.subdivided;
-    stats.candidates += o.stats.candidates;
-    stats.fragments += o.stats.fragments;
-    stats.escaped_pieces += o.stats.escaped_pieces;
-    stats.reflected += o.stats.reflected;
-    stats.culled += o.stats.culled;
-    stats.truncated += o.stats.truncated;
-    stats.over_budget += o.stats.over_budget;
-    stats.max_generation = std::max(stats.max_generation, o.stats.max_generation);
-    stats.refracted += o.stats.refracted;
-    stats.max_partition_error = std::max(stats.max_partition_error, o.stats.max_partition_error);
-    stats.predicate_calls += o.stats.predicate_calls;
-    stats.filter_failures += o.stats.filter_failures;
-    stats.predicate_zeros += o.stats.predicate_zeros;
+    stats += o.stats;
   }
 
   // Appends every part, room for them made first (the pages of a large buffer
@@ -68,13 +57,21 @@ struct BeamResult {
     footprints.reserve(n);
     for (BeamResult& p : parts) append(std::move(p));
   }
+
+  // Adds the predicate calls made since `before` (on this thread).
+  void count_predicates(const PredicateStats& before) {
+    const PredicateStats& after = predicate_stats();
+    stats.predicate_calls += after.calls - before.calls;
+    stats.filter_failures += after.filter_failures - before.filter_failures;
+    stats.predicate_zeros += after.zero_results - before.zero_results;
+  }
 };
 
 // The children of a beam with too many candidates: its section subdivided
 // (see polygon.h). They keep the beam's generation and parent: quartering is how
 // the split bounds its work, not a new generation of light. Neighbouring beams cut a shared side
 // at the same midpoint, so their children still share sides bit for bit.
-std::vector<Beam> subdivide(const Beam& beam) {
+std::vector<Beam> quarter(const Beam& beam) {
   std::vector<Beam> children;
   const ConvexPolygon section = beam.base();
   const double whole = beam_measure(section, beam.apex);
@@ -97,6 +94,30 @@ std::vector<Beam> subdivide(const Beam& beam) {
   return children;
 }
 
+// Whether a beam with `count` candidates (more than max_candidates) is to be
+// quartered, its quarters having `quarters` candidates each: when that pays.
+// A split costs about the square of its candidates (each pair is ordered), so
+// quartering pays when the quarters' squares add up to no more than the
+// beam's: a sliver of a beam along long triangles keeps them all in every
+// quarter (four times the cost), and a beam whose candidates thin out by a few
+// per quarter gains nothing either, while each quarter spawns its own children
+// (inside glass, quartering every generation this way grew a lamp's tree from
+// 160k beams to 1.9M). A dense mesh wholly inside one quarter keeps its
+// candidates there at no gain while the other quarters cost little, and a
+// level down it straddles the quarters: beyond kQuarteringPaysAbove candidates
+// (a split of a tenth of a second), quartering goes on while it costs at most
+// kQuarteringSlack times the split it replaces (a 78k-triangle asset had
+// splits of 31k candidates, 100 s each): at most
+// kQuarteringSlack^max_subdivision times the work in all.
+constexpr int kQuarteringPaysAbove = 1024;
+constexpr double kQuarteringSlack = 1.25;
+bool quartering_pays(std::size_t count, const std::vector<std::vector<int>>& quarters) {
+  double cost = 0.0;
+  for (const std::vector<int>& q : quarters) cost += double(q.size()) * double(q.size());
+  const double slack = count > std::size_t(kQuarteringPaysAbove) ? kQuarteringSlack : 1.0;
+  return cost <= slack * double(count) * double(count);
+}
+
 // A fragment becomes the section of a child beam seen from a new apex. Two
 // constructed vertices that stand for one point (three cutting planes through
 // nearly one line) are rounding apart, and from the new apex the tiny edge
@@ -107,7 +128,7 @@ constexpr double kSectionMergeFraction = 1e-9;
 // And whatever the section's size, two vertices closer than the rounding of
 // their coordinates (this many ulps of the largest) are one point: a section
 // no wider than that is rounding noise, not a beam.
-constexpr double kSectionMergeUlps = 16.0 * 2.220446049250313e-16;
+constexpr double kSectionMergeUlps = 16.0 * kDoubleEpsilon;
 
 void clean_section(ConvexPolygon& section, const Apex& apex) {
   const Bounds3 b = section.bounds();
@@ -154,9 +175,54 @@ struct FootprintDraft {
   std::vector<ConvexPolygon> pieces;
 };
 
+// Where a split's outcomes go while its beam is booked: what ends is booked
+// in the ledger (and counted towards the progress report), child beams are
+// collected to be traced next, and footprints drafted until the beam is done.
+struct SplitSink {
+  explicit SplitSink(BeamResult& result) : out(result) {}
+  BeamResult& out;
+  std::vector<Beam> children;  // reflected and refracted
+  std::vector<FootprintDraft> drafts;
+  double ended = 0.0;  // flux whose path ended here, for the progress report
+
+  void escape(const Spectrum& f) { out.ledger.escaped += f, ended += sum(f); }
+  void absorb(const Spectrum& f) { out.ledger.absorbed += f, ended += sum(f); }
+  void deposit(const Spectrum& f) { out.ledger.deposited += f, ended += sum(f); }
+  void cull(const Spectrum& f) { out.ledger.culled += f, ++out.stats.culled, ended += sum(f); }
+  void truncate(const Spectrum& f) { out.ledger.truncated += f, ++out.stats.truncated, ended += sum(f); }
+  void spawned(const Beam& child) {
+    ++(child.kind == BeamKind::Reflected ? out.stats.reflected : out.stats.refracted);
+    out.stats.max_generation = std::max(out.stats.max_generation, child.generation);
+  }
+};
+
+// A fragment as the stages that book it see it: the beam whose light lands
+// on it, its triangle's side and material, how the light lands (see
+// LightPass::land), and the factor `scale` by which its measure is multiplied
+// to carry its part of the beam's flux (the partition's correction times the
+// landing's density).
+struct FragmentHit {
+  const Beam& beam;
+  int triangle;
+  const Triangle& tri;
+  const Material& material;
+  bool front;
+  const Landing& at;
+  double scale;
+
+  // The direction of the beam's light arriving at q, a point of the fragment:
+  // its true ray where it has them, else the apex's.
+  Vec3 incoming(const Vec3& q) const {
+    if (at.frame && !beam.rays.empty()) return interpolate_ray(*at.frame, beam.rays, q);
+    return beam.apex.at_infinity ? beam.apex.p : glm::normalize(q - beam.apex.p);
+  }
+};
+
 // A child's true ray at one of its corners, or nothing when it has none.
 using RayAt = std::function<std::optional<Vec3>(const Vec3&)>;
 
+// The light pass over one scene: trace(beam) follows a primary beam and all it
+// spawns, depth first, and returns what it booked.
 class LightPass {
  public:
   LightPass(const Scene& scene, const TraceOptions& options, std::vector<double> light_flux)
@@ -172,421 +238,214 @@ class LightPass {
   }
 
   // Traces `beam` and everything it spawns.
-  BeamResult process(const Beam& beam) {
+  BeamResult trace(const Beam& beam) {
     const KernelScope kernel(options_.kernel);  // per thread, and this runs as a task on any of them
-    if (beam.generation > 0 && beam.budget < 1.0) {
-      // Over the beam budget: what it carries is booked, untraced.
-      BeamResult out;
-      out.ledger.truncated += beam.intensity * measure(beam, beam.base());
-      ++out.stats.truncated;
-      ++out.stats.over_budget;
-      return out;
-    }
+    BeamResult out;
+    if (over_budget(beam, out)) return out;
     const PredicateStats before = predicate_stats();
     std::vector<int> candidates;
     beam_candidates(scene_.triangles, scene_.bvh, beam, candidates);
-    BeamResult out;
-    count_predicates(before, out);
-    out.append(process(beam, candidates));
+    out.count_predicates(before);
+    out.append(trace(beam, candidates));
     return out;
   }
 
  private:
-  // Whether a beam with `count` candidates (more than max_candidates) is to be
-  // quartered, its quarters having `quarters` candidates each: when that
-  // pays. A split costs about the square of its candidates (each pair is
-  // ordered), so quartering pays when the quarters' squares add up to no more
-  // than the beam's: a sliver of a beam along long triangles keeps them all in
-  // every quarter (four times the cost), and a beam whose candidates thin out
-  // by a few per quarter gains nothing either, while each quarter spawns its
-  // own children (inside glass, quartering every generation this way grew a
-  // lamp's tree from 160k beams to 1.9M). A dense mesh wholly inside one
-  // quarter keeps its candidates there at no gain while the other quarters
-  // cost little, and a level down it straddles the quarters: beyond
-  // kQuarteringPaysAbove candidates (a split of a tenth of a second),
-  // quartering goes on while it costs at most kQuarteringSlack times the
-  // split it replaces (a 78k-triangle asset had splits of 31k candidates, 100 s
-  // each): at most kQuarteringSlack^max_subdivision times the work in all.
-  static bool quartering_pays(std::size_t count, const std::vector<std::vector<int>>& quarters) {
-    double cost = 0.0;
-    for (const std::vector<int>& q : quarters) cost += double(q.size()) * double(q.size());
-    const double slack = count > std::size_t(kQuarteringPaysAbove) ? kQuarteringSlack : 1.0;
-    return cost <= slack * double(count) * double(count);
-  }
-  static constexpr int kQuarteringPaysAbove = 1024;
-  static constexpr double kQuarteringSlack = 1.25;
-
   // Traces `beam`, whose candidate triangles are `candidates`: quartered while
-  // it has too many of them and that pays (see quartering_pays), else split
-  // and booked.
-  BeamResult process(const Beam& beam, const std::vector<int>& candidates) {
+  // it has too many of them and that pays (see quartering_pays), else split,
+  // its parts booked and its children traced. The stages of a split, in order.
+  BeamResult trace(const Beam& beam, const std::vector<int>& candidates) {
     const KernelScope kernel(options_.kernel);
     BeamResult out;
-    if (int(candidates.size()) > options_.max_candidates && beam.subdivision < options_.max_subdivision) {
-      const PredicateStats before = predicate_stats();
-      const std::vector<Beam> children = subdivide(beam);
-      std::vector<std::vector<int>> quarters(children.size());
-      for (std::size_t i = 0; i < children.size(); ++i)
-        beam_candidates(scene_.triangles, scene_.bvh, children[i], quarters[i]);
-      count_predicates(before, out);
-      if (quartering_pays(candidates.size(), quarters)) {
-        std::vector<BeamResult> parts(children.size());
-        tbb::parallel_for(std::size_t(0), children.size(),
-                          [&](std::size_t i) { parts[i] = process(children[i], quarters[i]); });
-        out.stats.subdivided = 1;
-        out.append(parts);
-        return out;
-      }
+    if (std::optional<std::vector<BeamResult>> quarters = trace_quarters(beam, candidates, out)) {
+      out.stats.subdivided = 1;
+      out.append(*quarters);
+      return out;
     }
-    std::vector<Beam> reflected;  // every child beam: reflected and refracted
+    SplitSink sink{out};
     const PredicateStats before = predicate_stats();
-    split_and_book(beam, candidates, out, reflected);
-    count_predicates(before, out);
-    if (!reflected.empty()) {
-      std::vector<BeamResult> parts(reflected.size());
-      tbb::parallel_for(std::size_t(0), reflected.size(), [&](std::size_t i) { parts[i] = process(reflected[i]); });
-      out.append(parts);
-    }
+    SplitResult split = split_beam(scene_.triangles, candidates, beam);
+    const PredicateStats in_split = predicate_stats() - before;
+    std::optional<SplitResult> observed;  // booking moves fragments into footprints: an observer sees a copy
+    if (options_.on_split) observed = split;
+    count_split(split, out.stats);
+    const PartFluxes parts = measure_parts(beam, split);
+    const double scale = partition_scale(beam, parts, sink);
+    book_escaped(parts, scale, sink);
+    book_fragments(beam, split, parts, scale, sink);
+    store_footprints(beam, sink);
+    name_children(beam, sink.children);
+    share_budget(beam, sink.children);
+    out.count_predicates(before);
+    if (observed) options_.on_split({beam, candidates, *observed, out.ledger, sink.children, in_split});
+    report_progress(sink.ended);
+    std::vector<BeamResult> children = trace_children(sink.children);
+    out.append(children);
     return out;
   }
 
-  static void count_predicates(const PredicateStats& before, BeamResult& out) {
-    const PredicateStats& after = predicate_stats();
-    out.stats.predicate_calls += after.calls - before.calls;
-    out.stats.filter_failures += after.filter_failures - before.filter_failures;
-    out.stats.predicate_zeros += after.zero_results - before.zero_results;
+  // A beam left with less than one beam of the budget (see
+  // TraceOptions::max_beams) is not traced: what it carries is booked as
+  // truncated. Primary beams are always traced.
+  bool over_budget(const Beam& beam, BeamResult& out) const {
+    if (beam.generation == 0 || !(beam.budget < 1.0)) return false;
+    out.ledger.truncated += beam.intensity * measure(beam, beam.base());
+    ++out.stats.truncated;
+    ++out.stats.over_budget;
+    return true;
+  }
+
+  // The beam's quarters traced, when it has more than max_candidates
+  // candidates and quartering pays; nothing (the beam is to be split whole)
+  // otherwise. The quarters' candidates are found here, to decide.
+  std::optional<std::vector<BeamResult>> trace_quarters(const Beam& beam, const std::vector<int>& candidates,
+                                                        BeamResult& out) {
+    if (int(candidates.size()) <= options_.max_candidates || beam.subdivision >= options_.max_subdivision)
+      return std::nullopt;
+    const PredicateStats before = predicate_stats();
+    const std::vector<Beam> quarters = quarter(beam);
+    std::vector<std::vector<int>> quarter_candidates(quarters.size());
+    for (std::size_t i = 0; i < quarters.size(); ++i)
+      beam_candidates(scene_.triangles, scene_.bvh, quarters[i], quarter_candidates[i]);
+    out.count_predicates(before);
+    if (!quartering_pays(candidates.size(), quarter_candidates)) return std::nullopt;
+    std::vector<BeamResult> parts(quarters.size());
+    tbb::parallel_for(std::size_t(0), quarters.size(),
+                      [&](std::size_t i) { parts[i] = trace(quarters[i], quarter_candidates[i]); });
+    return parts;
+  }
+
+  std::vector<BeamResult> trace_children(const std::vector<Beam>& children) {
+    std::vector<BeamResult> parts(children.size());
+    tbb::parallel_for(std::size_t(0), children.size(), [&](std::size_t i) { parts[i] = trace(children[i]); });
+    return parts;
+  }
+
+  static void count_split(const SplitResult& split, TraceStats& stats) {
+    stats.beams = 1;
+    stats.candidates = split.candidates;
+    stats.fragments = split.fragments.size();
+    stats.escaped_pieces = split.escaped.size();
+  }
+
+  // The flux of each part of a split before its partition is corrected: the
+  // escaped pieces', and the fragments' where the beam's light lands on them
+  // (see land, which may recut them). `split_total` is the measure of the
+  // split's own parts, before any recut.
+  struct PartFluxes {
+    std::vector<Spectrum> escaped, fragments;
+    std::vector<Landing> landings;
+    double total = 0.0, split_total = 0.0;
+  };
+  PartFluxes measure_parts(const Beam& beam, SplitResult& split) const {
+    PartFluxes parts;
+    for (const ConvexPolygon& piece : split.escaped) {
+      const double m = measure(beam, piece);
+      parts.escaped.push_back(beam.intensity * m);
+      parts.total += m;
+    }
+    parts.split_total = parts.total;
+    for (Fragment& frag : split.fragments) {
+      double m = measure(beam, frag.polygon);
+      parts.split_total += m;
+      const Landing& at = parts.landings.emplace_back(land(beam, frag));
+      if (at.recut) m = measure(beam, frag.polygon) * at.density;
+      parts.fragments.push_back(beam.intensity * m);
+      parts.total += m;
+    }
+    return parts;
+  }
+
+  // The parts partition the beam, so their fluxes add up to the beam's to
+  // rounding; on slivers (width w at distance |x|) rounding is 1e-16 |x| / w,
+  // and down a chain of slivers it would compound. Each beam's parts are
+  // therefore scaled to carry exactly what the beam carries: the factor is
+  // returned, and the largest correction reported (as the audits measure it,
+  // splitter.h: for a needle, relative to its width squared; that is at most
+  // |scale - 1|, so it is worked out only when it may raise the maximum).
+  // Recut fragments (see land) carry what the true rays bring them: their flux
+  // too is scaled to add up to the beam's (the correction reported is the
+  // split's own). A beam whose every part vanished as degenerate (no wider
+  // than rounding) ends here: what it carried is booked as culled.
+  double partition_scale(const Beam& beam, const PartFluxes& parts, SplitSink& sink) const {
+    const double carried = measure(beam, beam.base());
+    if (!(parts.total > 0.0)) sink.cull(beam.intensity * carried);
+    const double scale = parts.total > 0.0 ? carried / parts.total : 1.0;
+    const double split_scale = parts.split_total > 0.0 ? carried / parts.split_total : 1.0;
+    double& reported = sink.out.stats.max_partition_error;
+    if (std::abs(split_scale - 1.0) > reported || kDchecks) {
+      const double error = std::abs(split_scale - 1.0) * beam_measure(beam.base(), beam.apex) / measure_scale(beam);
+      reported = std::max(reported, error);
+      FRUSTRA_DCHECK(!(parts.split_total > 0.0) || !(error > kPartitionCheck) || active_kernel() == Kernel::Double,
+                     "a split's parts do not add up to its beam");
+    }
+    return scale;
+  }
+
+  // How far a split's parts may miss its beam (as the audits measure it)
+  // before a checked build calls it a bug: far beyond rounding, which the
+  // partition tests bound at 1e-9.
+  static constexpr double kPartitionCheck = 1e-6;
+
+  static void book_escaped(const PartFluxes& parts, double scale, SplitSink& sink) {
+    for (const Spectrum& f : parts.escaped) sink.escape(f * scale);
+  }
+
+  // Each fragment by the surface it lands on (book_fragment), through the
+  // medium the beam travels in if that attenuates (book_in_medium).
+  void book_fragments(const Beam& beam, SplitResult& split, const PartFluxes& parts, double scale,
+                      SplitSink& sink) {
+    const bool in_medium =
+        beam.medium >= 0 && beam.near && scene_.materials[beam.medium].attenuates();
+    for (std::size_t i = 0; i < split.fragments.size(); ++i) {
+      Fragment& frag = split.fragments[i];
+      if (frag.polygon.empty()) continue;  // recut to nothing (see land)
+      const Triangle& tri = scene_.triangles[frag.triangle];
+      const Landing& at = parts.landings[i];
+      const FragmentHit hit{beam, frag.triangle, tri, scene_.materials[tri.material], frag.front, at,
+                            scale * at.density};
+      const Spectrum flux = parts.fragments[i] * scale;
+      if (in_medium) book_in_medium(hit, frag.polygon, flux, sink);
+      else book_fragment(hit, frag.polygon, flux, 1.0, sink);
+    }
+  }
+
+  // Fragments of one triangle in one beam form one footprint.
+  void store_footprints(const Beam& beam, SplitSink& sink) {
+    FootprintArena& arena = arenas_.local();
+    for (const FootprintDraft& d : sink.drafts)
+      sink.out.footprints.push_back(
+          &arena.add(d.record, beam.id, d.section, d.medium_entry ? &*d.medium_entry : nullptr, d.pieces));
+  }
+
+  static void name_children(const Beam& beam, std::vector<Beam>& children) {
+    for (std::size_t i = 0; i < children.size(); ++i) {
+      children[i].id = beam.id + "." + std::to_string(i);
+      children[i].parent = beam.id;
+    }
+  }
+
+  // The children share what is left of the beam's budget by the flux they carry.
+  void share_budget(const Beam& beam, std::vector<Beam>& children) const {
+    if (!std::isfinite(beam.budget)) return;
+    std::vector<double> flux;
+    double spawned = 0.0;
+    for (const Beam& c : children) spawned += flux.emplace_back(magnitude(c.intensity) * measure(c, c.base()));
+    for (std::size_t i = 0; i < children.size(); ++i)
+      children[i].budget = spawned > 0.0 ? std::max(0.0, beam.budget - 1.0) * flux[i] / spawned : 0.0;
+  }
+
+  void report_progress(double ended) {
+    const std::uint64_t beams = beams_split_.fetch_add(1) + 1;
+    if (!options_.progress || !(total_flux_ > 0.0)) return;
+    const double done = done_.fetch_add(ended) + ended;
+    options_.progress(std::min(1.0, done / total_flux_), beams);
   }
 
   // The beam's measure of `poly` (solid angle or cross-section, weighted by a
   // spot's falloff): its flux through `poly` is its intensity times this.
   double measure(const Beam& beam, const ConvexPolygon& poly) const {
     return falloff_measure(scene_.lights[beam.light], beam.axis, poly, beam.apex);
-  }
-  Spectrum flux_through(const Beam& beam, const ConvexPolygon& poly) const {
-    return beam.intensity * measure(beam, poly);
-  }
-
-  // Whether a child carrying `kept` may be traced; if not it ends here, booked
-  // as culled (below the flux threshold) or truncated (beyond the depth cap).
-  // `whole` is the fraction of its fragment's flux that the child's piece
-  // holds (cut for accuracy, or into wavelength bands), and the parent's share
-  // is what the parent is of the beam its parent's uncut fragment would have
-  // spawned (its quarters, pieces and bands): the child is judged as the uncut
-  // fragment of that beam would be. Cutting for accuracy must not cull light.
-  // Cuts are undone one generation down, no further: undoing every cut up the
-  // tree lets chains of total internal reflection (which lose no flux) run to
-  // the depth cap, 30 times the beams on the glass sphere.
-  bool admit(const Beam& parent, const Spectrum& kept, double whole, BeamResult& out) const {
-    if (magnitude(kept) == 0.0 ||
-        magnitude(kept) < parent.share * whole * options_.min_flux * light_flux_[parent.light]) {
-      out.ledger.culled += kept;
-      ++out.stats.culled;
-      return false;
-    }
-    if (parent.generation + 1 > options_.max_depth) {
-      out.ledger.truncated += kept;
-      ++out.stats.truncated;
-      return false;
-    }
-    return true;
-  }
-
-  // A child beam from `apex` through `section` (positively oriented from the
-  // parent's apex), beyond the plane of `tri`: on the parent's side of it when
-  // reflected, on the far side when transmitted, carrying the flux `kept`,
-  // which is the fraction `whole` of what its uncut fragment would send on (see
-  // admit). False (and nothing spawned) when the section is degenerate as seen
-  // from the new apex.
-  bool spawn(const Beam& parent, const Apex& apex, ConvexPolygon section, const Triangle& tri,
-             bool parent_on_front, BeamKind kind, const std::optional<Vec3>& axis, const Spectrum& kept,
-             double whole, const RayAt& ray_at, std::vector<Beam>& children) const {
-    // Seen from a mirror image the section's orientation reverses.
-    if (kind == BeamKind::Reflected) std::reverse(section.v.begin(), section.v.end());
-    clean_section(section, apex);
-    if (section.empty()) return false;
-    Beam child;
-    child.apex = apex;
-    child.corners = std::move(section.v);
-    if (ray_at) {
-      for (const Vec3& q : child.corners) {
-        const std::optional<Vec3> r = ray_at(q);
-        if (!r) {
-          child.rays.clear();
-          break;
-        }
-        child.rays.push_back(glm::normalize(*r));
-      }
-    }
-    PointPlane near{tri.v[0], tri.v[1], tri.v[2]};
-    const bool toward_front = (kind == BeamKind::Reflected) == parent_on_front;
-    child.near = toward_front ? near : near.flipped();
-    // The apex must lie behind the surface the beam leaves; a fitted apex that
-    // does not (a fit gone wrong) would turn the cone inside out.
-    if (child.near->side(apex) != Sign::Negative) return false;
-    child.light = parent.light;
-    child.band = parent.band;
-    // Refraction into a solid enters its medium, out of it returns to air;
-    // reflections and thin sheets keep the medium the light is in.
-    child.medium = parent.medium;
-    if (kind == BeamKind::Refracted && !scene_.materials[tri.material].thin_walled)
-      child.medium = parent_on_front ? tri.material : -1;
-    child.axis = axis;
-    // The child carries exactly what its parent booked for it, per band.
-    const double m = measure(child, child.base());
-    if (!(m > 0.0)) return false;
-    child.intensity = kept / m;
-    // A piece cut for accuracy (or a band) is judged as part of what the
-    // uncut fragment would have spawned (see admit).
-    child.share = whole;
-    child.generation = parent.generation + 1;
-    child.kind = kind;
-    children.push_back(std::move(child));
-    return true;
-  }
-
-  // The direction of the light of `beam` arriving at q, a point of a fragment
-  // whose landing is `at`: its true ray where it has them, else the apex's.
-  static Vec3 incoming(const Beam& beam, const Landing& at, const Vec3& q) {
-    if (at.frame && !beam.rays.empty()) return interpolate_ray(*at.frame, beam.rays, q);
-    return beam.apex.at_infinity ? beam.apex.p : glm::normalize(q - beam.apex.p);
-  }
-
-  // Sends `kept` of a fragment's flux on as the mirror reflection of `beam` in
-  // the plane of `tri`, or books it as ended. Returns the flux that ended here.
-  double reflect_piece(const Beam& beam, const ConvexPolygon& piece, const Triangle& tri, bool front,
-                       const Spectrum& factor, const Spectrum& flux, double whole, const Landing& at,
-                       BeamResult& out, std::vector<Beam>& children) const {
-    const Spectrum kept = flux * factor;
-    if (!admit(beam, kept, whole, out)) return sum(kept);
-    const Vec3 n = tri.normal();
-    std::optional<Vec3> axis;
-    if (beam.axis) axis = frustra::reflect(*beam.axis, n);
-    // The mirror image of the apex; of an apex at infinity, the reflected direction.
-    const Apex image = beam.apex.at_infinity ? Apex::infinite(frustra::reflect(beam.apex.p, glm::normalize(n)))
-                                             : Apex(reflect_point(beam.apex.p, tri.v[0], n));
-    // The image of a fitted apex is fitted too: the true rays reflect with it.
-    RayAt ray_at;
-    if (!beam.rays.empty())
-      ray_at = [&](const Vec3& q) -> std::optional<Vec3> { return frustra::reflect(incoming(beam, at, q), n); };
-    if (!spawn(beam, image, piece, tri, front, BeamKind::Reflected, axis, kept, whole, ray_at, children)) {
-      out.ledger.culled += kept;  // degenerate as seen from the image: nothing to carry
-      ++out.stats.culled;
-      return sum(kept);
-    }
-    ++out.stats.reflected;
-    out.stats.max_generation = std::max(out.stats.max_generation, beam.generation + 1);
-    return 0.0;
-  }
-
-  // A glass fragment: Fresnel split into a reflected and a refracted child.
-  // Refracted corner rays do not meet in one point; the child's apex is the
-  // least-squares fit, and the piece is subdivided while the fit's angular error
-  // or the spread of the Fresnel factor over it exceeds the tolerance; the
-  // child keeps the true refracted ray at each corner (ray_field.h). Parallel
-  // rays (an apex at infinity) stay parallel through a flat interface, with one
-  // Fresnel factor: exact, with nothing to fit.
-  double refract_piece(const Beam& beam, const ConvexPolygon& piece, const Triangle& tri, bool front,
-                       const Material& mat, int depth, double fragment_measure, double scale, const Landing& at,
-                       BeamResult& out, std::vector<Beam>& children) {
-    const double m = measure(beam, piece);
-    const Spectrum flux = beam.intensity * (m * scale);
-    const double whole = fragment_measure > 0.0 ? m / fragment_measure : 1.0;
-    const Vec3 n = glm::normalize(tri.normal());
-    const Vec3 facing = front ? n : -n;  // towards the side the light comes from
-    const bool thin = mat.thin_walled;
-    const double ior = beam.band >= 0 ? mat.ior_at(options_.bands.wavelength[beam.band]) : mat.ior;
-    const double n1 = thin || front ? 1.0 : ior, n2 = thin || !front ? 1.0 : ior;
-    auto reflectance = [&](const Vec3& d) {
-      const double c = -glm::dot(d, facing);
-      return thin ? fresnel_thin_sheet(c, ior) : fresnel_dielectric(c, n1, n2);
-    };
-    auto transmitted = [&](const Vec3& d) { return thin ? std::optional<Vec3>(d) : frustra::refract(d, facing, n1, n2); };
-    if (beam.apex.at_infinity) {
-      const std::optional<Vec3> t = transmitted(beam.apex.p);
-      if (!t) return reflect_piece(beam, piece, tri, front, Spectrum(1.0), flux, whole, at, out, children);
-      return fresnel_split(beam, piece, tri, front, reflectance(beam.apex.p), Apex::infinite(glm::normalize(*t)),
-                           flux, whole, at, {}, out, children);
-    }
-    std::vector<Vec3> dirs;
-    double r_min = 1.0, r_max = 0.0;
-    bool any_tir = false, all_tir = true;
-    for (const Vec3& q : piece.v) {
-      const Vec3 d = incoming(beam, at, q);
-      const double r = reflectance(d);
-      r_min = std::min(r_min, r);
-      r_max = std::max(r_max, r);
-      const std::optional<Vec3> t = transmitted(d);
-      any_tir |= !t;
-      all_tir &= !t;
-      if (t) dirs.push_back(*t);
-    }
-    const bool may_subdivide = depth < options_.max_fragment_subdivision;
-    auto split_on = [&]() {
-      double ended = 0.0;
-      for (const ConvexPolygon& sub : subdivide(piece))
-        ended += refract_piece(beam, sub, tri, front, mat, depth + 1, fragment_measure, scale, at, out, children);
-      return ended;
-    };
-    if (any_tir && !all_tir && may_subdivide) return split_on();
-    const Vec3 c = piece.centroid();
-    const double r = reflectance(incoming(beam, at, c));
-    if (all_tir || (any_tir && r >= 1.0))
-      return reflect_piece(beam, piece, tri, front, Spectrum(1.0), flux, whole, at, out, children);
-    double error = 0.0;
-    Vec3 apex = beam.apex.p;
-    if (!thin && dirs.size() == piece.v.size()) {
-      apex = fit_virtual_apex(piece.v, dirs, error);
-      if (!std::isfinite(apex.x + apex.y + apex.z)) error = kPi;
-    }
-    if ((error > options_.tolerance || r_max - r_min > options_.tolerance) && may_subdivide)
-      return split_on();
-    if (!std::isfinite(apex.x + apex.y + apex.z) || any_tir) {
-      // At the subdivision cap with a fit that failed: the centroid's refracted
-      // ray, traced back as far as the parent's apex lies.
-      const Vec3 d = incoming(beam, at, c);
-      const std::optional<Vec3> t = transmitted(d);
-      apex = c - (t ? *t : d) * glm::length(c - beam.apex.p);
-    }
-    // A fitted apex, or one a thin sheet passes on from a parent with true
-    // rays: the child carries them on.
-    RayAt ray_at;
-    if (!thin || !beam.rays.empty())
-      ray_at = [&](const Vec3& q) { return transmitted(incoming(beam, at, q)); };
-    return fresnel_split(beam, piece, tri, front, r, apex, flux, whole, at, ray_at, out, children);
-  }
-
-  // Reflects r of a glass piece's flux and sends the rest on as a refracted
-  // child from `apex`. Returns the flux that ended here.
-  // `ray_at` gives the child's true rays, if it has any.
-  double fresnel_split(const Beam& beam, const ConvexPolygon& piece, const Triangle& tri, bool front, double r,
-                       const Apex& apex, const Spectrum& flux, double whole, const Landing& at, const RayAt& ray_at,
-                       BeamResult& out, std::vector<Beam>& children) const {
-    double ended = reflect_piece(beam, piece, tri, front, Spectrum(r), flux, whole, at, out, children);
-    const Spectrum kept = flux * (1.0 - r);
-    if (!admit(beam, kept, whole, out)) return ended + sum(kept);
-    // Uniform over the child by construction: its flux over its measure.
-    if (!spawn(beam, apex, piece, tri, front, BeamKind::Refracted, std::nullopt, kept, whole, ray_at, children)) {
-      out.ledger.culled += kept;
-      ++out.stats.culled;
-      return ended + sum(kept);
-    }
-    ++out.stats.refracted;
-    out.stats.max_generation = std::max(out.stats.max_generation, beam.generation + 1);
-    return ended;
-  }
-
-  // Where a fragment's light goes by the material it lands on: absorbed on the
-  // back of a one-sided surface, reflected by a mirror, split by glass,
-  // deposited on a diffuse surface (as a piece of the beam's footprint on the
-  // triangle: the last of `drafts` if that is on the same side of it). `whole`
-  // is the fraction of its uncut fragment that frag is (see admit); `at`, how
-  // the beam's light lands on it. Returns the flux that ended here.
-  double book_fragment(const Beam& beam, Fragment& frag, const Spectrum& flux, double scale, double whole,
-                       const Landing& at, BeamResult& out, std::vector<Beam>& children,
-                       std::vector<FootprintDraft>& drafts) {
-    const Triangle& tri = scene_.triangles[frag.triangle];
-    const Material& mat = scene_.materials[tri.material];
-    if (!frag.front && !mat.double_sided && mat.kind != MaterialKind::Glass) {
-      out.ledger.absorbed += flux;  // the back of a one-sided surface
-      return sum(flux);
-    }
-    if (mat.kind == MaterialKind::Mirror) {
-      out.ledger.absorbed += flux * (Spectrum(1.0) - mat.base_color);
-      return sum(flux * (Spectrum(1.0) - mat.base_color)) +
-             reflect_piece(beam, frag.polygon, tri, frag.front, mat.base_color, flux, whole, at, out, children);
-    }
-    if (mat.kind == MaterialKind::Glass) {
-      const double uncut = measure(beam, frag.polygon) / whole;
-      if (!mat.dispersive() || beam.band >= 0)
-        return refract_piece(beam, frag.polygon, tri, frag.front, mat, 0, uncut, scale, at, out, children);
-      // Dispersion: one beam per band from here on, each with its share of
-      // every channel (the shares sum to one, so the flux is unchanged).
-      double ended = 0.0;
-      for (std::size_t k = 0; k < options_.bands.size(); ++k) {
-        Beam banded = beam;
-        banded.band = int(k);
-        banded.intensity *= options_.bands.colour[k];
-        ended += refract_piece(banded, frag.polygon, tri, frag.front, mat, 0, uncut * double(options_.bands.size()),
-                               scale, at, out, children);
-      }
-      return ended;
-    }
-    out.ledger.deposited += flux;
-    if (drafts.empty() || drafts.back().record.triangle != frag.triangle || drafts.back().record.front != frag.front) {
-      FootprintDraft& d = drafts.emplace_back();
-      Footprint& f = d.record;
-      f.triangle = frag.triangle;
-      f.light = beam.light;
-      f.front = frag.front;
-      f.apex = beam.apex;
-      f.density = at.density;
-      f.intensity = beam.intensity;
-      f.axis = beam.axis;
-      d.section = at.recut ? *at.frame : beam.base();
-      if (beam.medium >= 0 && scene_.materials[beam.medium].attenuates()) {
-        d.medium_entry = beam.near;
-        f.extinction = scene_.materials[beam.medium].extinction();
-      }
-    }
-    drafts.back().pieces.push_back(std::move(frag.polygon));
-    return sum(flux);
-  }
-
-  // A fragment reached through an attenuating medium (Beer-Lambert over the
-  // path from the beam's near plane, where it entered). On a diffuse surface
-  // the footprint applies the transmittance exactly at each point; the ledger
-  // and any child beams (which need one intensity) take it at the centroids of
-  // pieces small enough that it varies by no more than the tolerance over
-  // each. What the medium takes is booked as absorbed.
-  double book_in_medium(const Beam& beam, Fragment& frag, const Spectrum& flux, double scale, const Landing& at,
-                        BeamResult& out, std::vector<Beam>& children, std::vector<FootprintDraft>& drafts) {
-    const Material& medium = scene_.materials[beam.medium];
-    const Spectrum k = medium.extinction();
-    std::vector<std::pair<ConvexPolygon, Spectrum>> pieces;
-    attenuated_pieces(beam, k, frag.polygon, 0, pieces);
-    const Triangle& tri = scene_.triangles[frag.triangle];
-    const Material& mat = scene_.materials[tri.material];
-    const bool deposits = mat.kind == MaterialKind::Diffuse && (frag.front || mat.double_sided);
-    Spectrum left(0.0), arrived(0.0);
-    for (const auto& [piece, t] : pieces) {
-      const Spectrum f = flux_through(beam, piece) * scale;
-      arrived += f;
-      left += f * t;
-    }
-    // The pieces' fluxes add up to the fragment's to rounding: book exactly it.
-    // (A band's channel may be negative, so test for zero, not for > 0.)
-    for (int c = 0; c < 3; ++c) left[c] = arrived[c] != 0.0 ? left[c] * flux[c] / arrived[c] : 0.0;
-    out.ledger.absorbed += flux - left;
-    double ended = sum(flux - left);
-    if (deposits) return ended + book_fragment(beam, frag, left, scale, 1.0, at, out, children, drafts);
-    for (auto& [piece, t] : pieces) {
-      Beam tinted = beam;
-      tinted.intensity *= t;
-      Fragment part{frag.triangle, piece, frag.front, false};
-      const double whole = measure(beam, piece) / std::max(measure(beam, frag.polygon), 1e-300);
-      ended += book_fragment(tinted, part, flux_through(tinted, piece) * scale, scale, whole, at, out, children,
-                             drafts);
-    }
-    return ended;
-  }
-
-  // Cuts `poly` (up to max_fragment_subdivision times) until the transmittance
-  // along the beam's path inside its medium varies by no more than the
-  // tolerance over each piece; each piece comes with it at its centroid.
-  void attenuated_pieces(const Beam& beam, const Spectrum& extinction, const ConvexPolygon& poly, int depth,
-                         std::vector<std::pair<ConvexPolygon, Spectrum>>& out) const {
-    Spectrum lo(1.0), hi(0.0);
-    for (const Vec3& p : poly.v) {
-      const Spectrum t = transmittance(extinction, path_in_medium(beam.apex, *beam.near, p));
-      lo = glm::min(lo, t);
-      hi = glm::max(hi, t);
-    }
-    const Spectrum spread = hi - lo;
-    if (std::max({spread.x, spread.y, spread.z}) > options_.tolerance && depth < options_.max_fragment_subdivision) {
-      for (const ConvexPolygon& sub : subdivide(poly)) attenuated_pieces(beam, extinction, sub, depth + 1, out);
-      return;
-    }
-    out.emplace_back(poly, transmittance(extinction, path_in_medium(beam.apex, *beam.near, poly.centroid())));
   }
 
   // How the light of `beam` lands on `frag`; for a beam with true rays, a
@@ -632,105 +491,309 @@ class LightPass {
     return at;
   }
 
-  void split_and_book(const Beam& beam, const std::vector<int>& candidates, BeamResult& out,
-                      std::vector<Beam>& reflected) {
-    const PredicateStats before = predicate_stats();
-    SplitResult split = split_beam(scene_.triangles, candidates, beam);
-    PredicateStats in_split = predicate_stats();
-    in_split.calls -= before.calls;
-    in_split.filter_failures -= before.filter_failures;
-    in_split.zero_results -= before.zero_results;
-    // Booking moves fragments into footprints: an observer sees a copy.
-    std::optional<SplitResult> observed;
-    if (options_.on_split) observed = split;
-    out.stats.beams = 1;
-    out.stats.candidates = split.candidates;
-    out.stats.fragments = split.fragments.size();
-    out.stats.escaped_pieces = split.escaped.size();
-    // The parts partition the beam, so their fluxes add up to the beam's to
-    // rounding; on slivers (width w at distance |x|) rounding is 1e-16 |x| / w,
-    // and down a chain of slivers it would compound. Each beam's parts are
-    // therefore scaled to carry exactly what the beam carries (the largest
-    // scaling is reported; the partition tests bound it on ordinary beams).
-    // (The scale is a ratio of measures, the same for every band.)
-    // Recut fragments (see land) carry what the true rays bring them: their
-    // flux too is scaled to add up to the beam's (the partition correction
-    // reported is the split's own).
-    std::vector<Spectrum> escaped_flux, fragment_flux;
-    std::vector<Landing> landings;
-    double parts = 0.0, split_parts = 0.0;
-    for (const ConvexPolygon& piece : split.escaped) {
-      const double m = measure(beam, piece);
-      escaped_flux.push_back(beam.intensity * m);
-      parts += m;
+  // Where the light of a fragment (its polygon `piece`, carrying `flux`) goes
+  // by how the surface responds (surface_optics.h): absorbed, reflected by a
+  // mirror, split by glass, or deposited on a diffuse surface (as a piece of
+  // the beam's footprint on the triangle: the last draft if that is on the
+  // same side of it). `whole` is the fraction of its uncut fragment that the
+  // piece is (see admit).
+  void book_fragment(const FragmentHit& hit, ConvexPolygon& piece, const Spectrum& flux, double whole,
+                     SplitSink& sink) {
+    const Material& mat = hit.material;
+    switch (surface_response(mat, hit.front)) {
+      case SurfaceResponse::Absorbs:
+        sink.absorb(flux);
+        return;
+      case SurfaceResponse::Mirror:
+        sink.absorb(flux * (Spectrum(1.0) - mat.base_color));
+        reflect(hit, piece, mat.base_color, flux, whole, sink);
+        return;
+      case SurfaceResponse::Dielectric:
+        split_by_glass(hit, piece, whole, sink);
+        return;
+      case SurfaceResponse::Diffuse:
+        sink.deposit(flux);
+        draft_footprint(hit, std::move(piece), sink);
+        return;
     }
-    split_parts = parts;
-    for (Fragment& frag : split.fragments) {
-      double m = measure(beam, frag.polygon);
-      split_parts += m;
-      landings.push_back(land(beam, frag));
-      if (landings.back().recut) m = measure(beam, frag.polygon) * landings.back().density;
-      fragment_flux.push_back(beam.intensity * m);
-      parts += m;
-    }
-    const double carried = measure(beam, beam.base());
-    double finished = 0.0;  // flux that ends in this beam, for the progress report
-    if (!(parts > 0.0)) {
-      // Every part vanished as degenerate (a beam no wider than rounding):
-      // what it carried ends here, booked.
-      out.ledger.culled += beam.intensity * carried;
-      ++out.stats.culled;
-      finished = sum(beam.intensity) * carried;
-    }
-    const double scale = parts > 0.0 ? carried / parts : 1.0;
-    // Reported as the audits measure it (splitter.h): for a needle, relative to
-    // its width squared. That is at most |scale - 1|, so it is worked out only
-    // when it may raise the maximum.
-    const double split_scale = split_parts > 0.0 ? carried / split_parts : 1.0;
-    if (std::abs(split_scale - 1.0) > out.stats.max_partition_error)
-      out.stats.max_partition_error =
-          std::max(out.stats.max_partition_error,
-                   std::abs(split_scale - 1.0) * beam_measure(beam.base(), beam.apex) / measure_scale(beam));
-    for (const Spectrum& f : escaped_flux) {
-      out.ledger.escaped += f * scale;
-      finished += sum(f) * scale;
-    }
-    // Fragments of one triangle in one beam form one footprint.
-    std::vector<FootprintDraft> drafts;
-    for (std::size_t fi = 0; fi < split.fragments.size(); ++fi) {
-      Fragment& frag = split.fragments[fi];
-      const Spectrum flux = fragment_flux[fi] * scale;
-      const Landing& at = landings[fi];
-      if (frag.polygon.empty()) continue;  // recut to nothing (see land)
-      const double cut_scale = scale * at.density;
-      if (beam.medium < 0 || !beam.near || !scene_.materials[beam.medium].attenuates()) {
-        finished += book_fragment(beam, frag, flux, cut_scale, 1.0, at, out, reflected, drafts);
-        continue;
+  }
+
+  void draft_footprint(const FragmentHit& hit, ConvexPolygon&& piece, SplitSink& sink) const {
+    std::vector<FootprintDraft>& drafts = sink.drafts;
+    if (drafts.empty() || drafts.back().record.triangle != hit.triangle || drafts.back().record.front != hit.front) {
+      const Beam& beam = hit.beam;
+      FootprintDraft& d = drafts.emplace_back();
+      Footprint& f = d.record;
+      f.triangle = hit.triangle;
+      f.light = beam.light;
+      f.front = hit.front;
+      f.apex = beam.apex;
+      f.density = hit.at.density;
+      f.intensity = beam.intensity;
+      f.axis = beam.axis;
+      d.section = hit.at.recut ? *hit.at.frame : beam.base();
+      if (beam.medium >= 0 && scene_.materials[beam.medium].attenuates()) {
+        d.medium_entry = beam.near;
+        f.extinction = scene_.materials[beam.medium].extinction();
       }
-      finished += book_in_medium(beam, frag, flux, cut_scale, at, out, reflected, drafts);
     }
-    FootprintArena& arena = arenas_.local();
-    for (const FootprintDraft& d : drafts)
-      out.footprints.push_back(&arena.add(d.record, beam.id, d.section, d.medium_entry ? &*d.medium_entry : nullptr,
-                                          d.pieces));
-    for (std::size_t i = 0; i < reflected.size(); ++i) {
-      reflected[i].id = beam.id + "." + std::to_string(i);
-      reflected[i].parent = beam.id;
+    drafts.back().pieces.push_back(std::move(piece));
+  }
+
+  // A glass fragment, refracted with the ior of the beam's band; light not
+  // yet split into bands that meets dispersive glass is split here, one beam
+  // per band from then on, each with its share of every channel (the shares
+  // sum to one, so the flux is unchanged).
+  void split_by_glass(const FragmentHit& hit, const ConvexPolygon& piece, double whole, SplitSink& sink) {
+    const double uncut = measure(hit.beam, piece) / whole;
+    if (!splits_into_bands(hit.material, hit.beam.band)) {
+      refract(hit, piece, 0, uncut, sink);
+      return;
     }
-    if (std::isfinite(beam.budget)) {
-      // The children share what is left of the budget by the flux they carry.
-      std::vector<double> flux;
-      double spawned = 0.0;
-      for (const Beam& c : reflected) spawned += flux.emplace_back(magnitude(c.intensity) * measure(c, c.base()));
-      for (std::size_t i = 0; i < reflected.size(); ++i)
-        reflected[i].budget = spawned > 0.0 ? std::max(0.0, beam.budget - 1.0) * flux[i] / spawned : 0.0;
+    for (std::size_t k = 0; k < options_.bands.size(); ++k) {
+      Beam banded = hit.beam;
+      banded.band = int(k);
+      banded.intensity *= options_.bands.colour[k];
+      const FragmentHit band_hit{banded, hit.triangle, hit.tri, hit.material, hit.front, hit.at, hit.scale};
+      refract(band_hit, piece, 0, uncut * double(options_.bands.size()), sink);
     }
-    if (observed) options_.on_split({beam, candidates, *observed, out.ledger, reflected, in_split});
-    const std::uint64_t beams = beams_split_.fetch_add(1) + 1;
-    if (options_.progress && total_flux_ > 0.0) {
-      const double done = done_.fetch_add(finished) + finished;
-      options_.progress(std::min(1.0, done / total_flux_), beams);
+  }
+
+  // A fragment reached through an attenuating medium (Beer-Lambert over the
+  // path from the beam's near plane, where it entered). On a diffuse surface
+  // the footprint applies the transmittance exactly at each point; the ledger
+  // and any child beams (which need one intensity) take it at the centroids of
+  // pieces small enough that it varies by no more than the tolerance over
+  // each. What the medium takes is booked as absorbed.
+  void book_in_medium(const FragmentHit& hit, ConvexPolygon& polygon, const Spectrum& flux, SplitSink& sink) {
+    const Beam& beam = hit.beam;
+    const Spectrum k = scene_.materials[beam.medium].extinction();
+    std::vector<std::pair<ConvexPolygon, Spectrum>> pieces;
+    attenuated_pieces(beam, k, polygon, 0, pieces);
+    Spectrum left(0.0), arrived(0.0);
+    for (const auto& [piece, t] : pieces) {
+      const Spectrum f = beam.intensity * measure(beam, piece) * hit.scale;
+      arrived += f;
+      left += f * t;
     }
+    // The pieces' fluxes add up to the fragment's to rounding: book exactly it.
+    // (A band's channel may be negative, so test for zero, not for > 0.)
+    for (int c = 0; c < 3; ++c) left[c] = arrived[c] != 0.0 ? left[c] * flux[c] / arrived[c] : 0.0;
+    sink.absorb(flux - left);
+    if (surface_response(hit.material, hit.front) == SurfaceResponse::Diffuse) {
+      book_fragment(hit, polygon, left, 1.0, sink);
+      return;
+    }
+    for (auto& [piece, t] : pieces) {
+      Beam tinted = beam;
+      tinted.intensity *= t;
+      const FragmentHit tinted_hit{tinted, hit.triangle, hit.tri, hit.material, hit.front, hit.at, hit.scale};
+      const double whole = measure(beam, piece) / std::max(measure(beam, polygon), 1e-300);
+      book_fragment(tinted_hit, piece, tinted.intensity * measure(tinted, piece) * hit.scale, whole, sink);
+    }
+  }
+
+  // Cuts `poly` (up to max_fragment_subdivision times) until the transmittance
+  // along the beam's path inside its medium varies by no more than the
+  // tolerance over each piece; each piece comes with it at its centroid.
+  void attenuated_pieces(const Beam& beam, const Spectrum& extinction, const ConvexPolygon& poly, int depth,
+                         std::vector<std::pair<ConvexPolygon, Spectrum>>& out) const {
+    Spectrum lo(1.0), hi(0.0);
+    for (const Vec3& p : poly.v) {
+      const Spectrum t = transmittance(extinction, path_in_medium(beam.apex, *beam.near, p));
+      lo = glm::min(lo, t);
+      hi = glm::max(hi, t);
+    }
+    const Spectrum spread = hi - lo;
+    if (std::max({spread.x, spread.y, spread.z}) > options_.tolerance && depth < options_.max_fragment_subdivision) {
+      for (const ConvexPolygon& sub : subdivide(poly)) attenuated_pieces(beam, extinction, sub, depth + 1, out);
+      return;
+    }
+    out.emplace_back(poly, transmittance(extinction, path_in_medium(beam.apex, *beam.near, poly.centroid())));
+  }
+
+  // A glass piece (a fragment, or part of one cut for accuracy, `depth` times):
+  // Fresnel split into a reflected and a refracted child. Refracted corner
+  // rays do not meet in one point; the child's apex is the least-squares fit,
+  // and the piece is subdivided while the fit's angular error or the spread of
+  // the Fresnel factor over it exceeds the tolerance; the child keeps the true
+  // refracted ray at each corner (ray_field.h). Parallel rays (an apex at
+  // infinity) stay parallel through a flat interface, with one Fresnel factor:
+  // exact, with nothing to fit. `uncut` is the measure of the uncut fragment.
+  void refract(const FragmentHit& hit, const ConvexPolygon& piece, int depth, double uncut, SplitSink& sink) {
+    const Beam& beam = hit.beam;
+    const double m = measure(beam, piece);
+    const Spectrum flux = beam.intensity * (m * hit.scale);
+    const double whole = uncut > 0.0 ? m / uncut : 1.0;
+    const Interface glass(hit.material, hit.tri.normal(), hit.front, band_ior(hit.material, options_.bands, beam.band));
+    if (beam.apex.at_infinity) {
+      const std::optional<Vec3> t = glass.transmitted(beam.apex.p);
+      if (!t) return reflect(hit, piece, Spectrum(1.0), flux, whole, sink);
+      return fresnel_split(hit, piece, glass.reflectance(beam.apex.p), Apex::infinite(glm::normalize(*t)), flux,
+                           whole, {}, sink);
+    }
+    std::vector<Vec3> dirs;
+    double r_min = 1.0, r_max = 0.0;
+    bool any_tir = false, all_tir = true;
+    for (const Vec3& q : piece.v) {
+      const Vec3 d = hit.incoming(q);
+      const double r = glass.reflectance(d);
+      r_min = std::min(r_min, r);
+      r_max = std::max(r_max, r);
+      const std::optional<Vec3> t = glass.transmitted(d);
+      any_tir |= !t;
+      all_tir &= !t;
+      if (t) dirs.push_back(*t);
+    }
+    const bool may_subdivide = depth < options_.max_fragment_subdivision;
+    auto split_on = [&]() {
+      for (const ConvexPolygon& sub : subdivide(piece)) refract(hit, sub, depth + 1, uncut, sink);
+    };
+    if (any_tir && !all_tir && may_subdivide) return split_on();
+    const Vec3 c = piece.centroid();
+    const double r = glass.reflectance(hit.incoming(c));
+    if (all_tir || (any_tir && r >= 1.0)) return reflect(hit, piece, Spectrum(1.0), flux, whole, sink);
+    double error = 0.0;
+    Vec3 apex = beam.apex.p;
+    if (!glass.thin() && dirs.size() == piece.v.size()) {
+      apex = fit_virtual_apex(piece.v, dirs, error);
+      if (!std::isfinite(apex.x + apex.y + apex.z)) error = kPi;
+    }
+    if ((error > options_.tolerance || r_max - r_min > options_.tolerance) && may_subdivide) return split_on();
+    if (!std::isfinite(apex.x + apex.y + apex.z) || any_tir) {
+      // At the subdivision cap with a fit that failed: the centroid's refracted
+      // ray, traced back as far as the parent's apex lies.
+      const Vec3 d = hit.incoming(c);
+      const std::optional<Vec3> t = glass.transmitted(d);
+      apex = c - (t ? *t : d) * glm::length(c - beam.apex.p);
+    }
+    // A fitted apex, or one a thin sheet passes on from a parent with true
+    // rays: the child carries them on.
+    RayAt ray_at;
+    if (!glass.thin() || !beam.rays.empty())
+      ray_at = [&](const Vec3& q) { return glass.transmitted(hit.incoming(q)); };
+    fresnel_split(hit, piece, r, apex, flux, whole, ray_at, sink);
+  }
+
+  // Reflects r of a glass piece's flux and sends the rest on as a refracted
+  // child from `apex` (`ray_at` gives its true rays, if it has any).
+  void fresnel_split(const FragmentHit& hit, const ConvexPolygon& piece, double r, const Apex& apex,
+                     const Spectrum& flux, double whole, const RayAt& ray_at, SplitSink& sink) {
+    reflect(hit, piece, Spectrum(r), flux, whole, sink);
+    const Spectrum kept = flux * (1.0 - r);
+    if (!admit(hit.beam, kept, whole, sink)) return;
+    // Uniform over the child by construction: its flux over its measure.
+    spawn(hit, BeamKind::Refracted, apex, piece, std::nullopt, kept, whole, ray_at, sink);
+  }
+
+  // Sends `factor` of a piece's flux on as the mirror reflection of the beam
+  // in the plane of its triangle, or books it as ended.
+  void reflect(const FragmentHit& hit, const ConvexPolygon& piece, const Spectrum& factor, const Spectrum& flux,
+               double whole, SplitSink& sink) const {
+    const Beam& beam = hit.beam;
+    const Spectrum kept = flux * factor;
+    if (!admit(beam, kept, whole, sink)) return;
+    const Vec3 n = hit.tri.normal();
+    std::optional<Vec3> axis;
+    if (beam.axis) axis = frustra::reflect(*beam.axis, n);
+    // The mirror image of the apex; of an apex at infinity, the reflected direction.
+    const Apex image = beam.apex.at_infinity ? Apex::infinite(frustra::reflect(beam.apex.p, glm::normalize(n)))
+                                             : Apex(reflect_point(beam.apex.p, hit.tri.v[0], n));
+    // The image of a fitted apex is fitted too: the true rays reflect with it.
+    RayAt ray_at;
+    if (!beam.rays.empty())
+      ray_at = [&](const Vec3& q) -> std::optional<Vec3> { return frustra::reflect(hit.incoming(q), n); };
+    spawn(hit, BeamKind::Reflected, image, piece, axis, kept, whole, ray_at, sink);
+  }
+
+  // Whether a child carrying `kept` may be traced; if not it ends here, booked
+  // as culled (below the flux threshold) or truncated (beyond the depth cap).
+  // `whole` is the fraction of its fragment's flux that the child's piece
+  // holds (cut for accuracy, or into wavelength bands), and the parent's share
+  // is what the parent is of the beam its parent's uncut fragment would have
+  // spawned (its quarters, pieces and bands): the child is judged as the uncut
+  // fragment of that beam would be. Cutting for accuracy must not cull light.
+  // Cuts are undone one generation down, no further: undoing every cut up the
+  // tree lets chains of total internal reflection (which lose no flux) run to
+  // the depth cap, 30 times the beams on the glass sphere.
+  bool admit(const Beam& parent, const Spectrum& kept, double whole, SplitSink& sink) const {
+    if (magnitude(kept) == 0.0 ||
+        magnitude(kept) < parent.share * whole * options_.min_flux * light_flux_[parent.light]) {
+      sink.cull(kept);
+      return false;
+    }
+    if (parent.generation + 1 > options_.max_depth) {
+      sink.truncate(kept);
+      return false;
+    }
+    return true;
+  }
+
+  // A child beam from `apex` through `section` (positively oriented from the
+  // parent's apex), beyond the plane of the fragment's triangle: on the
+  // parent's side of it when reflected, on the far side when transmitted,
+  // carrying the flux `kept`, which is the fraction `whole` of what its uncut
+  // fragment would send on (see admit). A section degenerate as seen from the
+  // new apex spawns nothing: what it would carry is booked as culled.
+  void spawn(const FragmentHit& hit, BeamKind kind, const Apex& apex, ConvexPolygon section,
+             const std::optional<Vec3>& axis, const Spectrum& kept, double whole, const RayAt& ray_at,
+             SplitSink& sink) const {
+    std::optional<Beam> child =
+        make_child(hit, kind, apex, std::move(section), axis, kept, whole, ray_at, sink.out.stats.inside_out);
+    if (!child) return sink.cull(kept);
+    sink.spawned(*child);
+    sink.children.push_back(std::move(*child));
+  }
+
+  // The child beam, or nothing when its section is degenerate, or its apex
+  // not behind the surface it leaves (counted in `inside_out`).
+  std::optional<Beam> make_child(const FragmentHit& hit, BeamKind kind, const Apex& apex, ConvexPolygon section,
+                                 const std::optional<Vec3>& axis, const Spectrum& kept, double whole,
+                                 const RayAt& ray_at, std::uint64_t& inside_out) const {
+    const Beam& parent = hit.beam;
+    // Seen from a mirror image the section's orientation reverses.
+    if (kind == BeamKind::Reflected) std::reverse(section.v.begin(), section.v.end());
+    clean_section(section, apex);
+    if (section.empty()) return std::nullopt;
+    Beam child;
+    child.apex = apex;
+    child.corners = std::move(section.v);
+    if (ray_at) {
+      for (const Vec3& q : child.corners) {
+        const std::optional<Vec3> r = ray_at(q);
+        if (!r) {
+          child.rays.clear();
+          break;
+        }
+        child.rays.push_back(glm::normalize(*r));
+      }
+    }
+    const PointPlane near{hit.tri.v[0], hit.tri.v[1], hit.tri.v[2]};
+    const bool toward_front = (kind == BeamKind::Reflected) == hit.front;
+    child.near = toward_front ? near : near.flipped();
+    // The apex must lie behind the surface the beam leaves; one that does not
+    // (a light in the plane of a mirror, a fit gone wrong) would turn the cone
+    // inside out.
+    if (child.near->side(apex) != Sign::Negative) {
+      ++inside_out;
+      return std::nullopt;
+    }
+    child.light = parent.light;
+    child.band = parent.band;
+    child.medium = kind == BeamKind::Refracted
+                       ? medium_beyond(parent.medium, hit.tri.material, hit.material, hit.front)
+                       : parent.medium;
+    child.axis = axis;
+    // The child carries exactly what its parent booked for it, per band.
+    const double m = measure(child, child.base());
+    if (!(m > 0.0)) return std::nullopt;
+    child.intensity = kept / m;
+    // A piece cut for accuracy (or a band) is judged as part of what the
+    // uncut fragment would have spawned (see admit).
+    child.share = whole;
+    child.generation = parent.generation + 1;
+    child.kind = kind;
+    return child;
   }
 
   const Scene& scene_;
@@ -744,6 +807,27 @@ class LightPass {
 
 }  // namespace
 
+TraceStats& TraceStats::operator+=(const TraceStats& o) {
+  beams += o.beams;
+  subdivided += o.subdivided;
+  candidates += o.candidates;
+  fragments += o.fragments;
+  escaped_pieces += o.escaped_pieces;
+  reflected += o.reflected;
+  refracted += o.refracted;
+  culled += o.culled;
+  truncated += o.truncated;
+  over_budget += o.over_budget;
+  inside_out += o.inside_out;
+  max_generation = std::max(max_generation, o.max_generation);
+  max_partition_error = std::max(max_partition_error, o.max_partition_error);
+  predicate_calls += o.predicate_calls;
+  filter_failures += o.filter_failures;
+  predicate_zeros += o.predicate_zeros;
+  seconds += o.seconds;
+  return *this;
+}
+
 Bands default_bands(const Scene& scene) {
   for (const Material& m : scene.materials)
     if (m.kind == MaterialKind::Glass && m.dispersive()) return Bands::spectral(kDefaultSpectralBands);
@@ -751,6 +835,7 @@ Bands default_bands(const Scene& scene) {
 }
 
 LightTransport trace_lights(const Scene& scene, const TraceOptions& options) {
+  scene.require_finalised("trace_lights");
   if (options.shards < 1 || options.shard < 0 || options.shard >= options.shards)
     throw std::invalid_argument("shard " + std::to_string(options.shard) + " of " + std::to_string(options.shards) +
                                 ": need 0 <= shard < shards");
@@ -800,7 +885,7 @@ LightTransport trace_lights(const Scene& scene, const TraceOptions& options) {
   LightPass pass(scene, options, light_flux);
   std::vector<BeamResult> results(beams.size());
   tbb::parallel_for(std::size_t(0), beams.size(),
-                    [&](std::size_t i) { results[i] = pass.process(beams[i]); });
+                    [&](std::size_t i) { results[i] = pass.trace(beams[i]); });
 
   BeamResult all;
   std::size_t footprints = 0;
@@ -816,9 +901,7 @@ LightTransport trace_lights(const Scene& scene, const TraceOptions& options) {
     all.append(std::move(results[i]));
   }
   out.footprints = FootprintList(std::move(all.footprints), pass.take_arenas());
-  auto warnings = std::move(out.stats.warnings);
   out.stats = all.stats;
-  out.stats.warnings = std::move(warnings);
   out.stats.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;

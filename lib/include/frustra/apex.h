@@ -7,11 +7,13 @@
 // corners that contains the travel direction.
 #pragma once
 
+#include "frustra/export.h"
+
 #include "frustra/math.h"
 
 namespace frustra {
 
-struct Apex {
+struct FRUSTRA_API Apex {
   // The point; for an apex at infinity, the unit direction in which light travels.
   Vec3 p{0.0};
   bool at_infinity = false;

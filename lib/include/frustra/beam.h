@@ -3,6 +3,8 @@
 // and its place in the beam tree.
 #pragma once
 
+#include "frustra/export.h"
+
 #include "frustra/apex.h"
 #include "frustra/math.h"
 #include "frustra/polygon.h"
@@ -18,7 +20,7 @@ namespace frustra {
 
 enum class BeamKind { Primary, Reflected, Refracted, Escaped };
 
-struct Beam {
+struct FRUSTRA_API Beam {
   Apex apex;
   // Points on the beam's edge rays, in the order that makes
   // orient3d(apex, c[i], c[i+1], c[i+2]) Positive: the beam is the intersection

@@ -8,6 +8,8 @@
 // from the start. Constructions only: nothing here decides anything.
 #pragma once
 
+#include "frustra/export.h"
+
 #include "frustra/beam.h"
 #include "frustra/polygon.h"
 
@@ -16,7 +18,7 @@
 
 namespace frustra {
 
-struct Shell {
+struct FRUSTRA_API Shell {
   std::vector<Vec3> vertices;
   // Each face lists vertex indices counter-clockwise seen from outside; the
   // vertices are shared, so that every edge is used by exactly two faces.
@@ -28,6 +30,6 @@ struct Shell {
 // apex); `escaped`: carried on to `escape_length` from the start. None when the
 // shell would be flat (a part lying on the beam's start, to within 1e-9 of the
 // shell's size) or no bigger than the rounding of its coordinates.
-std::optional<Shell> beam_shell(const Beam& beam, const ConvexPolygon& part, bool escaped, double escape_length);
+FRUSTRA_API std::optional<Shell> beam_shell(const Beam& beam, const ConvexPolygon& part, bool escaped, double escape_length);
 
 }  // namespace frustra

@@ -3,6 +3,8 @@
 // pass) and the first triangle a camera ray hits (camera pass).
 #pragma once
 
+#include "frustra/export.h"
+
 #include "frustra/math.h"
 #include "frustra/polygon.h"
 #include "frustra/triangle.h"
@@ -13,21 +15,25 @@
 
 namespace frustra {
 
-struct Ray {
+struct FRUSTRA_API Ray {
   Vec3 origin;
   Vec3 dir;
 };
 
-struct RayHit {
+struct FRUSTRA_API RayHit {
   int triangle = -1;
   double t = 0.0;
   bool front = true;  // the ray met the triangle's front side
   explicit operator bool() const { return triangle >= 0; }
 };
 
-class Bvh {
+class FRUSTRA_API Bvh {
  public:
   void build(std::span<const Triangle> triangles);
+  // Whether it was built over these triangles (as many as it indexes).
+  bool built_for(std::span<const Triangle> triangles) const {
+    return built_ && order_.size() == triangles.size();
+  }
   Bounds3 bounds() const { return nodes_.empty() ? Bounds3{} : nodes_[0].box; }
 
   // Closest hit with t in (t_min, t_max). Watertight: a ray through an edge
@@ -58,6 +64,8 @@ class Bvh {
   };
   std::vector<Node> nodes_;
   std::vector<int> order_;
+  std::uint32_t depth_ = 0;  // of the deepest leaf (the root: 0)
+  bool built_ = false;
 };
 
 }  // namespace frustra

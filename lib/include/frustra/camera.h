@@ -2,6 +2,8 @@
 // the full image height.
 #pragma once
 
+#include "frustra/export.h"
+
 #include "frustra/bvh.h"
 #include "frustra/scene.h"
 
@@ -12,7 +14,7 @@ namespace frustra {
 // A camera's image plane for a width x height image, in pixel coordinates with
 // (0, 0) the top-left corner of the image: rays through its points, and where
 // points of the scene appear on it.
-class ImagePlane {
+class FRUSTRA_API ImagePlane {
  public:
   ImagePlane(const Camera& camera, int width, int height);
   // The ray through the image point (x, y).
@@ -26,9 +28,9 @@ class ImagePlane {
 };
 
 // The ray through the image point (x, y) of a width x height image.
-Ray camera_ray(const Camera& camera, int width, int height, double x, double y);
+FRUSTRA_API Ray camera_ray(const Camera& camera, int width, int height, double x, double y);
 
 // Image height for a width, from the camera's aspect ratio (at least 1).
-int image_height(const Camera& camera, int width);
+FRUSTRA_API int image_height(const Camera& camera, int width);
 
 }  // namespace frustra

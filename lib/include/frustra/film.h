@@ -1,13 +1,15 @@
 // The film: a width x height grid of linear-sRGB radiance, row 0 at the top.
 #pragma once
 
+#include "frustra/export.h"
+
 #include "frustra/spectrum.h"
 
 #include <vector>
 
 namespace frustra {
 
-struct Film {
+struct FRUSTRA_API Film {
   int width = 0, height = 0;
   std::vector<Spectrum> pixels;
 
@@ -20,11 +22,11 @@ struct Film {
 // The comparison rule of shared/README.md, over the pixels where mask != 0 and
 // all three channels: rel_rmse = sqrt(mean((a - b)^2)) / mean(b) and
 // rel_bias = (mean(a) - mean(b)) / mean(b).
-struct FilmDifference {
+struct FRUSTRA_API FilmDifference {
   double rel_rmse = 0.0;
   double rel_bias = 0.0;
   std::size_t pixels = 0;
 };
-FilmDifference compare(const Film& ours, const Film& reference, const std::vector<unsigned char>& mask);
+FRUSTRA_API FilmDifference compare(const Film& ours, const Film& reference, const std::vector<unsigned char>& mask);
 
 }  // namespace frustra

@@ -9,6 +9,8 @@
 // triangle" for the camera pass.
 #pragma once
 
+#include "frustra/export.h"
+
 #include "frustra/beam.h"
 #include "frustra/polygon.h"
 #include "frustra/spectrum.h"
@@ -29,7 +31,7 @@ struct Scene;
 
 // Read through views: a footprint lies in the storage of the FootprintList that
 // holds it (below), and is valid while that list lives.
-struct Footprint {
+struct FRUSTRA_API Footprint {
   int triangle = -1;
   int light = 0;
   bool front = true;                  // which side of the triangle the light reached
@@ -57,7 +59,7 @@ struct Footprint {
 // keeps one per thread. Its output is long-lived and arrives in small pieces
 // between the splits' short-lived buffers: held in allocations of their own,
 // those pinned as much free memory again as the output (a 1M-triangle scene).
-class FootprintArena {
+class FRUSTRA_API FootprintArena {
  public:
   FootprintArena() = default;
   // A moved-from arena is empty: its open block went with the blocks.
@@ -98,7 +100,7 @@ class FootprintArena {
 
 // The footprints of a light pass, in its order, with the arenas they lie in.
 // Copies share the arenas (footprints are never changed once stored).
-class FootprintList {
+class FRUSTRA_API FootprintList {
  public:
   FootprintList() = default;
   // The footprints `items` (in this order), which lie in `arenas`: the list
@@ -139,9 +141,9 @@ class FootprintList {
 
 // The irradiance footprint `f` brings to its point x (on its pieces), with
 // `unit_normal` its triangle's unit normal.
-Spectrum footprint_irradiance(const Scene& scene, const Footprint& f, const Vec3& x, const Vec3& unit_normal);
+FRUSTRA_API Spectrum footprint_irradiance(const Scene& scene, const Footprint& f, const Vec3& x, const Vec3& unit_normal);
 
-class FootprintIndex {
+class FRUSTRA_API FootprintIndex {
  public:
   FootprintIndex() = default;
   // Keeps a reference to `footprints`, which must outlive the index.

@@ -5,6 +5,8 @@
 // ranges) is a warning in Scene::warnings.
 #pragma once
 
+#include "frustra/export.h"
+
 #include "frustra/scene.h"
 
 #include <string>
@@ -16,7 +18,7 @@ enum class LightUnits {
   Radiometric,  // the numbers are W/sr and W/m^2 already
 };
 
-struct LoadOptions {
+struct FRUSTRA_API LoadOptions {
   LightUnits light_units = LightUnits::Photometric;
   // Every glass material is a refracting solid, even without
   // KHR_materials_volume (which glTF reads as a thin sheet). Applied here so
@@ -30,11 +32,11 @@ inline constexpr double kMaxCoordinate = 1e15;
 // Luminous efficacy used by glTF exporters (Blender's) to convert light units.
 inline constexpr double kLumensPerWatt = 683.0;
 
-Scene load_gltf(const std::string& path, const LoadOptions& options = {});
+FRUSTRA_API Scene load_gltf(const std::string& path, const LoadOptions& options = {});
 
 // The same from bytes in memory (a .glb if they start with "glTF", JSON
 // otherwise); `name` is used in messages and `base_dir` to resolve external URIs.
-Scene load_gltf_from_memory(const std::string& bytes, const std::string& name,
+FRUSTRA_API Scene load_gltf_from_memory(const std::string& bytes, const std::string& name,
                             const std::string& base_dir, const LoadOptions& options = {});
 
 }  // namespace frustra

@@ -4,6 +4,8 @@
 // holds to rounding. A mismatch beyond rounding is a bug, and is reported.
 #pragma once
 
+#include "frustra/export.h"
+
 #include "frustra/spectrum.h"
 
 #include <iosfwd>
@@ -12,12 +14,14 @@
 
 namespace frustra {
 
-struct LedgerEntry {
+struct FRUSTRA_API LedgerEntry {
   std::string light;
   Spectrum emitted{0.0};    // the light's radiant flux, W
   Spectrum deposited{0.0};  // reached the scattering side of a diffuse surface
   Spectrum escaped{0.0};    // left the scene without meeting anything
-  Spectrum absorbed{0.0};   // back faces of one-sided surfaces; specular surfaces not yet traced
+  // taken by the backs of one-sided surfaces, mirrors (1 - their colour)
+  // and attenuating media
+  Spectrum absorbed{0.0};
   Spectrum culled{0.0};     // beams below the flux threshold
   Spectrum truncated{0.0};  // beams stopped by the depth cap or the beam budget
 
@@ -27,7 +31,7 @@ struct LedgerEntry {
   LedgerEntry& operator+=(const LedgerEntry& o);
 };
 
-struct Ledger {
+struct FRUSTRA_API Ledger {
   std::vector<LedgerEntry> lights;  // one per light, in scene order
   LedgerEntry total() const;
   // Human-readable table.

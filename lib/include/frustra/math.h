@@ -1,6 +1,8 @@
 // Vector types and the few numeric helpers every part of frustra shares.
 #pragma once
 
+#include "frustra/export.h"
+
 #include <glm/vec3.hpp>
 #include <glm/geometric.hpp>
 #include <glm/mat4x4.hpp>
@@ -24,7 +26,7 @@ inline bool lex_less(const Vec3& a, const Vec3& b) {
 }
 
 // Axis-aligned box.
-struct Bounds3 {
+struct FRUSTRA_API Bounds3 {
   Vec3 lo{1e300, 1e300, 1e300};
   Vec3 hi{-1e300, -1e300, -1e300};
   void extend(const Vec3& p) {

@@ -6,6 +6,8 @@
 // share the constructed vertices bit for bit, and never disagree about them.
 #pragma once
 
+#include "frustra/export.h"
+
 #include "frustra/math.h"
 #include "frustra/predicates.h"
 
@@ -19,7 +21,7 @@ namespace frustra {
 // are stored: every side test is orient3d on them. The first may be an apex at
 // infinity: then it is the plane through b and c along the travel direction
 // (a side plane of a prism beam).
-struct PointPlane {
+struct FRUSTRA_API PointPlane {
   Apex a;
   Vec3 b, c;
   Sign side(const Vec3& p) const { return orient3d(a, b, c, p); }
@@ -31,7 +33,7 @@ struct PointPlane {
 
 // A convex polygon's vertices held elsewhere: the pieces of a footprint lie in
 // the light pass's output storage (footprints.h), and are read through this.
-struct PolygonView {
+struct FRUSTRA_API PolygonView {
   std::span<const Vec3> v;
 
   bool empty() const { return v.size() < 3; }
@@ -39,7 +41,7 @@ struct PolygonView {
   Vec3 centroid() const;
 };
 
-struct ConvexPolygon {
+struct FRUSTRA_API ConvexPolygon {
   std::vector<Vec3> v;
 
   bool empty() const { return v.size() < 3; }
@@ -51,7 +53,7 @@ struct ConvexPolygon {
 
 // Polygons stored back to back: their vertices, and where each one's end.
 // A view; the storage is the footprint's.
-class PolygonList {
+class FRUSTRA_API PolygonList {
  public:
   PolygonList() = default;
   PolygonList(const Vec3* vertices, const std::uint32_t* ends, std::uint32_t count)
@@ -92,11 +94,11 @@ class PolygonList {
 // Vertices on the plane go to both halves. New vertices are constructed
 // canonically (the same edge and plane give the same bits whichever way round
 // they are passed), so neighbouring polygons cut by one plane stay watertight.
-void split(const ConvexPolygon& poly, const PointPlane& plane, ConvexPolygon* positive,
+FRUSTRA_API void split(const ConvexPolygon& poly, const PointPlane& plane, ConvexPolygon* positive,
            ConvexPolygon* negative);
 
 // Keeps the part of `poly` on the positive side of `plane`.
-ConvexPolygon clip(const ConvexPolygon& poly, const PointPlane& plane);
+FRUSTRA_API ConvexPolygon clip(const ConvexPolygon& poly, const PointPlane& plane);
 
 // Makes a positively oriented polygon (see orient_positive) strictly convex as
 // seen from `apex`: drops repeated vertices and every vertex where the boundary
@@ -105,46 +107,46 @@ ConvexPolygon clip(const ConvexPolygon& poly, const PointPlane& plane);
 // fewer than three vertices remain. Exact: after it, every side plane
 // (apex, v[i], v[i+1]) has the whole polygon on its positive side, so the cone
 // tests below are sound.
-void normalise_against(ConvexPolygon& poly, const Apex& apex);
+FRUSTRA_API void normalise_against(ConvexPolygon& poly, const Apex& apex);
 
 // Reverses the polygon if needed so that, seen from `apex`, its cone is the
 // intersection of the positive sides of the planes (apex, v[i], v[i+1]).
 // Decided on the first non-degenerate corner: use it on input polygons, whose
 // corners are exact, and keep the orientation through splits.
-void orient_positive(ConvexPolygon& poly, const Apex& apex);
+FRUSTRA_API void orient_positive(ConvexPolygon& poly, const Apex& apex);
 
 // Whether the ray from `apex` through x passes through the polygon (positively
 // oriented and strictly convex), boundary included. Exact. `planes`, if given,
 // are the polygon's edge planes (apex, v[i], v[i + 1]) prepared for many tests.
-bool cone_contains(PolygonView poly, const Apex& apex, const Vec3& x,
+FRUSTRA_API bool cone_contains(PolygonView poly, const Apex& apex, const Vec3& x,
                    const PreparedOrientation* planes = nullptr);
 
 // The same with a half-open rule, for polygons that tile the directions about
 // `apex` (the sections of beams): a point exactly on a side plane belongs to the
 // polygon that owns that side, and of two polygons sharing a side exactly one
 // does, because the side's vertices come in opposite orders in the two. Exact.
-bool cone_contains_half_open(PolygonView poly, const Apex& apex, const Vec3& x,
+FRUSTRA_API bool cone_contains_half_open(PolygonView poly, const Apex& apex, const Vec3& x,
                              const PreparedOrientation* planes = nullptr);
 
 // Cuts a convex polygon into smaller convex pieces that tile it: a polygon
 // into the fan of triangles from its first vertex, a triangle into four through
 // its edges' midpoints (computed symmetrically, so a shared edge is cut at the
 // same point from both sides).
-std::vector<ConvexPolygon> subdivide(const ConvexPolygon& poly);
+FRUSTRA_API std::vector<ConvexPolygon> subdivide(const ConvexPolygon& poly);
 
 // Solid angle subtended by the polygon at `apex` (steradians, >= 0), by the
 // formula of Van Oosterom and Strackee (1983) over a fan of triangles.
-double solid_angle(PolygonView poly, const Vec3& apex);
-double solid_angle(const Vec3& apex, const Vec3& a, const Vec3& b, const Vec3& c);
+FRUSTRA_API double solid_angle(PolygonView poly, const Vec3& apex);
+FRUSTRA_API double solid_angle(const Vec3& apex, const Vec3& a, const Vec3& b, const Vec3& c);
 
 // The measure of the directions of the beam from `apex` through the polygon:
 // its solid angle for a finite apex, its area across the rays (m^2, the area
 // projected along the travel direction) for an apex at infinity. A beam's flux
 // through the polygon is its intensity per unit of this measure times it.
-double beam_measure(PolygonView poly, const Apex& apex);
+FRUSTRA_API double beam_measure(PolygonView poly, const Apex& apex);
 
 // Area of the polygon (m^2), and its vector area (normal to it, by its winding).
-double area(PolygonView poly);
-Vec3 vector_area(PolygonView poly);
+FRUSTRA_API double area(PolygonView poly);
+FRUSTRA_API Vec3 vector_area(PolygonView poly);
 
 }  // namespace frustra

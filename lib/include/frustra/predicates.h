@@ -1,11 +1,17 @@
 // Exact geometric predicates: every topological decision in frustra goes through
-// here. They are evaluated with CGAL's Exact_predicates_inexact_constructions_kernel:
-// a floating-point filter answers when it can certify the sign, and exact
-// arithmetic decides when it cannot. The answer is exact for the double inputs
-// given; ZERO is a real case for the caller to handle, never rounding noise.
+// here. frustra's own cascade evaluates them (predicates.cpp): a static
+// floating-point filter (Shewchuk's bounds) answers when it can certify the
+// sign; what it cannot is decided exactly, in steps of rising cost: 128-bit
+// integers on a grid, double-word arithmetic with a certified bound, an exact
+// fixed-point sum, CGAL's Mpzf for an apex at infinity, and CGAL's exact
+// predicate last. The answer is exact for the double inputs given; ZERO is a
+// real case for the caller to handle, never rounding noise.
 #pragma once
 
+#include "frustra/export.h"
+
 #include "frustra/apex.h"
+#include "frustra/kernel.h"
 #include "frustra/math.h"
 
 #include <cstdint>
@@ -18,13 +24,13 @@ inline Sign operator-(Sign s) { return static_cast<Sign>(-static_cast<int>(s)); 
 
 // Sign of the orientation of (a, b, c, d): Positive when d lies on the side of
 // the plane through a, b, c towards which (b - a) x (c - a) points.
-Sign orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
+FRUSTRA_API Sign orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
 
 // The same with a homogeneous first point: for an apex at infinity (light
 // travelling along t) it is the limit of orient3d(x - s t, b, c, d) as s grows,
 // sign det(t, c - b, d - b); for a finite apex, orient3d above. And with the
 // apex last, for the side of a plane it lies on (an odd permutation).
-Sign orient3d(const Apex& a, const Vec3& b, const Vec3& c, const Vec3& d);
+FRUSTRA_API Sign orient3d(const Apex& a, const Vec3& b, const Vec3& c, const Vec3& d);
 inline Sign orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Apex& d) {
   return -orient3d(d, a, b, c);
 }
@@ -39,13 +45,13 @@ inline Sign orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Apex& d)
 // (c - a, the long way round) cancel and its filter fails, and x - b keeps it
 // small for points near the edge seen from a far apex. What the bound cannot
 // certify goes to orient3d.
-struct PreparedOrientation {
+struct FRUSTRA_API PreparedOrientation {
   Vec3 minors{0.0};      // the rounded 2x2 minors, ie the plane's normal
   Vec3 magnitudes{0.0};  // sums of their products' absolute values, for the bound
 };
-PreparedOrientation prepare_orientation(const Apex& a, const Vec3& b, const Vec3& c);
+FRUSTRA_API PreparedOrientation prepare_orientation(const Apex& a, const Vec3& b, const Vec3& c);
 // The points must be the ones `prepared` was made from.
-Sign orient3d(const PreparedOrientation& prepared, const Apex& a, const Vec3& b, const Vec3& c,
+FRUSTRA_API Sign orient3d(const PreparedOrientation& prepared, const Apex& a, const Vec3& b, const Vec3& c,
               const Vec3& x);
 
 // One plane's side tests, for points and for axis-aligned boxes, on its
@@ -57,7 +63,7 @@ Sign orient3d(const PreparedOrientation& prepared, const Apex& a, const Vec3& b,
 // down: one side test per box instead of eight. Where the rounded normal
 // leaves the sign of a component in doubt, both corners along that axis are
 // tested, so the answer is exact whatever the rounding.
-class PlaneTest {
+class FRUSTRA_API PlaneTest {
  public:
   PlaneTest(const Apex& a, const Vec3& b, const Vec3& c);
   Sign side(const Vec3& x) const { return orient3d(prepared_, a_, b_, c_, x); }
@@ -72,40 +78,9 @@ class PlaneTest {
 };
 
 // Orientation of (a, b, c) in the plane, on the coordinates (u, v) = (axis0, axis1).
-Sign orient2d(double ax, double ay, double bx, double by, double cx, double cy);
+FRUSTRA_API Sign orient2d(double ax, double ay, double bx, double by, double cx, double cy);
 
 // Whether a, b, c are collinear (exactly).
-bool collinear(const Vec3& a, const Vec3& b, const Vec3& c);
-
-// Points constructed on planes, known to lie on them. A crossing built on the
-// plane through (a, b, c) lies on it, which its rounded coordinates can only
-// approximate: tested against that plane again (either way round: the cut of
-// a neighbour sharing the edge) its exact sign is that of its rounding error,
-// and a polygon cut by one plane and then by its copy falls into slivers.
-// Within an OnPlaneScope the filtered kernel remembers each crossing it
-// constructs (remember_on_plane) and decides such a test as zero, as the exact
-// kernel's exact constructions give it. One scope is one beam's split on one
-// thread: a split's decisions depend on its own constructions only, so the
-// output stays the same on any number of threads. Other kernels, and threads
-// with no scope, ignore both.
-class OnPlaneScope {
- public:
-  OnPlaneScope();
-  ~OnPlaneScope();
-  OnPlaneScope(const OnPlaneScope&) = delete;
-  OnPlaneScope& operator=(const OnPlaneScope&) = delete;
-};
-void remember_on_plane(const Apex& a, const Vec3& b, const Vec3& c, const Vec3& x);
-
-// Per-thread counts: predicate calls, how many the static float filter could
-// not certify (they went on to exact arithmetic), and how many of those were
-// exactly zero.
-// Exposed so a render can say where its degeneracies are.
-struct PredicateStats {
-  std::uint64_t calls = 0;
-  std::uint64_t filter_failures = 0;
-  std::uint64_t zero_results = 0;
-};
-PredicateStats& predicate_stats();
+FRUSTRA_API bool collinear(const Vec3& a, const Vec3& b, const Vec3& c);
 
 }  // namespace frustra

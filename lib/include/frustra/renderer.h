@@ -1,18 +1,22 @@
 // The camera pass: what the camera sees of the light the light pass deposited.
 #pragma once
 
+#include "frustra/export.h"
+
 #include "frustra/film.h"
 #include "frustra/footprints.h"
 #include "frustra/kernel.h"
 #include "frustra/scene.h"
+#include "frustra/spectrum.h"
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 
 namespace frustra {
 
-struct RenderOptions {
+struct FRUSTRA_API RenderOptions {
   int width = 640;
   // Samples per pixel, on a regular grid of strata (deterministic: the same
   // input gives the same image). Rounded to nx * ny with nx = round(sqrt(spp)).
@@ -30,6 +34,10 @@ struct RenderOptions {
   // False: only directly, mirrors and glass black: the light paths of a
   // particle tracer's reference restricted to L S* D E (shared/refs).
   bool specular_view = true;
+  // The wavelength bands in which camera rays through dispersive glass are
+  // followed: the light pass's (TraceOptions::bands). None: default_bands, as
+  // the light pass's default.
+  std::optional<Bands> bands;
   std::string camera;  // empty: the first camera
   int threads = 0;     // 0: all cores
   Kernel kernel = Kernel::Filtered;  // for the footprint lookups (see kernel.h)
@@ -39,7 +47,7 @@ struct RenderOptions {
 // What a camera pass did: samples taken, pixels sampled again as edges (each
 // with edge_grid samples: edge_spp rounded to its grid, 0 when off), and
 // pixels integrated exactly, with no samples.
-struct CameraStats {
+struct FRUSTRA_API CameraStats {
   std::uint64_t samples = 0;
   std::uint64_t refined_pixels = 0;
   std::uint64_t exact_pixels = 0;
@@ -47,9 +55,9 @@ struct CameraStats {
 };
 
 // The strata actually used for `spp`.
-void sample_grid(int spp, int& nx, int& ny);
+FRUSTRA_API void sample_grid(int spp, int& nx, int& ny);
 
-Film render_camera(const Scene& scene, const FootprintIndex& footprints,
+FRUSTRA_API Film render_camera(const Scene& scene, const FootprintIndex& footprints,
                    const RenderOptions& options, CameraStats* stats = nullptr);
 
 }  // namespace frustra

@@ -12,12 +12,14 @@
 // degeneracies are.
 #pragma once
 
+#include "frustra/export.h"
+
 #include "frustra/tracer.h"
 
 #include <string>
 
 namespace frustra {
 
-std::string report_json(const LightTransport& transport, const TraceOptions& options);
+FRUSTRA_API std::string report_json(const LightTransport& transport, const TraceOptions& options);
 
 }  // namespace frustra

@@ -3,6 +3,8 @@
 // camera passes only read it, so they can run in parallel.
 #pragma once
 
+#include "frustra/export.h"
+
 #include "frustra/bvh.h"
 #include "frustra/math.h"
 #include "frustra/spectrum.h"
@@ -21,7 +23,7 @@ namespace frustra {
 
 enum class MaterialKind { Diffuse, Mirror, Glass };
 
-struct Material {
+struct FRUSTRA_API Material {
   std::string name;
   MaterialKind kind = MaterialKind::Diffuse;
   Spectrum base_color{1.0};  // albedo (diffuse) or reflectance (mirror)
@@ -59,7 +61,7 @@ struct Material {
 
 enum class LightKind { Point, Spot, Directional };
 
-struct Light {
+struct FRUSTRA_API Light {
   std::string name;
   LightKind kind = LightKind::Point;
   Vec3 position{0.0};
@@ -78,7 +80,7 @@ struct Light {
   Spectrum flux() const;
 };
 
-struct Camera {
+struct FRUSTRA_API Camera {
   std::string name;       // the glTF camera's name, or its node's when it has none
   std::string node_name;  // the node that holds it
   Vec3 position{0.0};
@@ -87,7 +89,7 @@ struct Camera {
   double aspect = 4.0 / 3.0;
 };
 
-struct Scene {
+struct FRUSTRA_API Scene {
   std::string source;  // file name, for messages
   std::vector<Triangle> triangles;
   std::vector<Material> materials;
@@ -99,7 +101,11 @@ struct Scene {
   Bvh bvh;
 
   // Builds the acceleration structure; call once the triangles are final.
+  // The passes refuse a scene that is not finalised (std::logic_error).
   void finalise();
+  bool finalised() const { return bvh.built_for(triangles); }
+  // Throws std::logic_error naming `pass` unless finalised.
+  void require_finalised(const char* pass) const;
   Bounds3 bounds() const { return bvh.bounds(); }
   // The albedo of triangle `tri` at its point x: base colour times texture.
   Spectrum albedo(int tri, const Vec3& x) const;

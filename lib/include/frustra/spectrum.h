@@ -11,6 +11,8 @@
 // into spectral colours that add back up to white.
 #pragma once
 
+#include "frustra/export.h"
+
 #include <cmath>
 
 #include "frustra/math.h"
@@ -25,7 +27,7 @@ inline double sum(const Spectrum& s) { return s.x + s.y + s.z; }
 // No channel NaN or infinite.
 inline bool finite(const Spectrum& s) { return std::isfinite(s.x) && std::isfinite(s.y) && std::isfinite(s.z); }
 
-struct Bands {
+struct FRUSTRA_API Bands {
   std::vector<double> wavelength;  // nm: where each band's ior is taken
   std::vector<Spectrum> colour;    // its share of each channel
 
@@ -39,10 +41,10 @@ struct Bands {
 // The CIE 1931 2-degree colour-matching functions at wavelength lambda (nm),
 // by the multi-lobe fit of Wyman, Sloan and Shirley ("Simple Analytic
 // Approximations to the CIE XYZ Color Matching Functions", JCGT 2013).
-Vec3 cie_xyz(double lambda_nm);
+FRUSTRA_API Vec3 cie_xyz(double lambda_nm);
 
 // CIE XYZ to linear sRGB (D65 white).
-Spectrum xyz_to_linear_srgb(const Vec3& xyz);
+FRUSTRA_API Spectrum xyz_to_linear_srgb(const Vec3& xyz);
 
 inline constexpr double kVisibleMin = 380.0, kVisibleMax = 780.0;  // nm
 

@@ -3,6 +3,8 @@
 // the glTF sampler's wrap modes and magnification filter.
 #pragma once
 
+#include "frustra/export.h"
+
 #include "frustra/spectrum.h"
 
 #include <glm/vec2.hpp>
@@ -16,7 +18,7 @@ using Vec2 = glm::dvec2;
 
 enum class Wrap { Repeat, ClampToEdge, MirroredRepeat };
 
-struct Texture {
+struct FRUSTRA_API Texture {
   std::string name;
   int width = 0, height = 0;
   std::vector<Spectrum> texels;  // linear, row 0 at the top (v = 0)
@@ -31,6 +33,6 @@ struct Texture {
 };
 
 // sRGB transfer function, decoding (8-bit code / 255 to linear).
-double srgb_to_linear(double encoded);
+FRUSTRA_API double srgb_to_linear(double encoded);
 
 }  // namespace frustra

@@ -4,13 +4,15 @@
 // the ledger.
 #pragma once
 
+#include "frustra/export.h"
+
 #include "frustra/footprints.h"
 #include "frustra/kernel.h"
 #include "frustra/ledger.h"
-#include "frustra/predicates.h"
 #include "frustra/scene.h"
 #include "frustra/spectrum.h"
-#include "frustra/splitter.h"
+#include "frustra/beam.h"
+#include "frustra/fragment.h"
 
 #include <cstdint>
 #include <functional>
@@ -20,7 +22,7 @@
 
 namespace frustra {
 
-struct TraceOptions {
+struct FRUSTRA_API TraceOptions {
   // A beam whose flux falls below this fraction of its light's flux is culled
   // (booked as culled in the ledger). It is what ends the beam tree in glass,
   // where every interface cuts a beam into fragments. Beams cut up for
@@ -76,7 +78,7 @@ struct TraceOptions {
 };
 
 // What the light pass did with one beam.
-struct SplitEvent {
+struct FRUSTRA_API SplitEvent {
   const Beam& beam;
   std::span<const int> candidates;  // the triangles it was split against
   const SplitResult& split;         // its fragments and escaped part
@@ -92,9 +94,9 @@ struct SplitEvent {
 // bands (12.5 nm each, fine enough that a prism's spectrum shows little
 // banding) when some glass is dispersive, the three rgb bands otherwise.
 inline constexpr int kDefaultSpectralBands = 32;
-Bands default_bands(const Scene& scene);
+FRUSTRA_API Bands default_bands(const Scene& scene);
 
-struct TraceStats {
+struct FRUSTRA_API TraceStats {
   std::uint64_t beams = 0;        // beams split (leaves of the subdivision)
   std::uint64_t subdivided = 0;   // beams quartered
   std::uint64_t candidates = 0;   // candidate triangles over all splits
@@ -105,6 +107,10 @@ struct TraceStats {
   std::uint64_t culled = 0;              // beams below the flux threshold
   std::uint64_t truncated = 0;           // beams beyond the depth cap, or over the budget
   std::uint64_t over_budget = 0;         // of those, beams not traced for the beam budget
+  // Children not spawned (their flux culled) because their apex was not
+  // behind the surface they leave: a light in the plane of a mirror, or a
+  // refracted beam's fitted apex gone wrong.
+  std::uint64_t inside_out = 0;
   int max_generation = 0;                // deepest beam traced
   // Largest |parts / beam - 1| corrected in a split, relative to the beam's
   // measure or for a needle its width squared (see measure_scale).
@@ -116,15 +122,18 @@ struct TraceStats {
   std::uint64_t filter_failures = 0;
   std::uint64_t predicate_zeros = 0;
   double seconds = 0.0;
-  std::vector<std::string> warnings;
+
+  // Counts add, maxima take the larger: the statistics of two passes (or of
+  // two parts of one) as one.
+  TraceStats& operator+=(const TraceStats& o);
 };
 
-struct LightTransport {
+struct FRUSTRA_API LightTransport {
   FootprintList footprints;
   Ledger ledger;
   TraceStats stats;
 };
 
-LightTransport trace_lights(const Scene& scene, const TraceOptions& options = {});
+FRUSTRA_API LightTransport trace_lights(const Scene& scene, const TraceOptions& options = {});
 
 }  // namespace frustra

@@ -1,6 +1,8 @@
 // A flat scene triangle in world space.
 #pragma once
 
+#include "frustra/export.h"
+
 #include "frustra/math.h"
 
 #include <glm/vec2.hpp>
@@ -9,7 +11,7 @@ namespace frustra {
 
 // A triangle in world space. The front side is the one its normal
 // (v1 - v0) x (v2 - v0) points to (counter-clockwise seen from the front).
-struct Triangle {
+struct FRUSTRA_API Triangle {
   Vec3 v[3];
   int material = 0;
   int mesh = -1;       // glTF mesh index, for messages

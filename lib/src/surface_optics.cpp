@@ -1,4 +1,4 @@
-#include "frustra/optics.h"
+#include "surface_optics.h"
 
 #include <glm/mat3x3.hpp>
 
@@ -6,6 +6,40 @@
 #include <cmath>
 
 namespace frustra {
+
+SurfaceResponse surface_response(const Material& material, bool front) {
+  switch (material.kind) {
+    case MaterialKind::Glass: return SurfaceResponse::Dielectric;
+    case MaterialKind::Mirror: return front || material.double_sided ? SurfaceResponse::Mirror : SurfaceResponse::Absorbs;
+    case MaterialKind::Diffuse: return front || material.double_sided ? SurfaceResponse::Diffuse : SurfaceResponse::Absorbs;
+  }
+  return SurfaceResponse::Absorbs;
+}
+
+double band_ior(const Material& material, const Bands& bands, int band) {
+  return band >= 0 ? material.ior_at(bands.wavelength[std::size_t(band)]) : material.ior;
+}
+
+Interface::Interface(const Material& material, const Vec3& normal, bool front, double ior)
+    : facing_(front ? glm::normalize(normal) : -glm::normalize(normal)),
+      ior_(ior),
+      n1_(material.thin_walled || front ? 1.0 : ior),
+      n2_(material.thin_walled || !front ? 1.0 : ior),
+      thin_(material.thin_walled) {}
+
+double Interface::reflectance(const Vec3& d) const {
+  const double c = -glm::dot(d, facing_);
+  return thin_ ? fresnel_thin_sheet(c, ior_) : fresnel_dielectric(c, n1_, n2_);
+}
+
+std::optional<Vec3> Interface::transmitted(const Vec3& d) const {
+  return thin_ ? std::optional<Vec3>(d) : refract(d, facing_, n1_, n2_);
+}
+
+int medium_beyond(int current, int material, const Material& mat, bool front) {
+  if (mat.thin_walled) return current;
+  return front ? material : -1;
+}
 
 double path_in_medium(const Apex& apex, const PointPlane& entry, const Vec3& x) {
   const Vec3 o = entry.a.p;

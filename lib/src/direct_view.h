@@ -7,8 +7,8 @@
 // its pieces. So a pixel's box-filtered mean over those fragments is a sum of
 // integrals over convex polygons (piece, cut to the fragment's cone, then to
 // the pixel's square in the image plane), each at most a pixel across, where
-// the centroid rule is exact for the linear part of the integrand and off by
-// the square of the pixel's angular size for the rest. No samples: no noise,
+// Dunavant's degree-5 rule (seven points a triangle) integrates the smooth
+// irradiance to the sixth power of the pixel's angular size. No samples: no noise,
 // and every shadow edge and caustic seen directly is resolved exactly.
 //
 // What a tile sees of mirrors, glass and textured surfaces is not integrated:

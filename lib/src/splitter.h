@@ -10,6 +10,7 @@
 #pragma once
 
 #include "frustra/beam.h"
+#include "frustra/fragment.h"
 #include "frustra/polygon.h"
 #include "frustra/triangle.h"
 
@@ -21,22 +22,6 @@
 namespace frustra {
 
 class Bvh;
-
-struct Fragment {
-  int triangle = -1;
-  ConvexPolygon polygon;  // on the triangle's plane; positively oriented, strictly convex
-  bool front = true;      // the apex sees the triangle's front (normal) side
-  // All of the triangle that lies inside the beam: nothing in front of it took
-  // any of it (or may have: conservative), and no near plane cut it. Such a
-  // fragment's edges are the triangle's and the beam's sides only.
-  bool whole = false;
-};
-
-struct SplitResult {
-  std::vector<Fragment> fragments;
-  std::vector<ConvexPolygon> escaped;  // on the plane of the beam's corners; likewise
-  std::size_t candidates = 0;          // triangles the acceleration structure returned
-};
 
 // Candidate triangles of a beam: those whose boxes touch its cone.
 void beam_candidates(std::span<const Triangle> triangles, const Bvh& bvh, const Beam& beam,

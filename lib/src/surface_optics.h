@@ -1,0 +1,102 @@
+// What a surface does to light: the one place where the light pass (a beam's
+// fragment) and the camera pass (a ray) decide how a side of a surface
+// responds, which index each side has, how much a dielectric reflects and
+// where it refracts, and which medium light is in beyond it. Both passes ask
+// the same questions here so that what the camera sees through glass is what
+// the light pass sent through it (the pattern is Mitsuba 3's fresnel.h).
+#pragma once
+
+#include "frustra/math.h"
+#include "frustra/polygon.h"
+#include "frustra/scene.h"
+#include "frustra/spectrum.h"
+
+#include <optional>
+#include <vector>
+
+namespace frustra {
+
+// How one side of a surface responds to the light that reaches it.
+enum class SurfaceResponse {
+  Absorbs,   // the back of a one-sided opaque surface: nothing leaves it (the camera sees black)
+  Diffuse,   // deposited (light pass); albedo / pi times the irradiance (camera)
+  Mirror,    // reflected, tinted by the base colour
+  Dielectric // glass: Fresnel-split into a reflection and a refraction
+};
+
+// Glass has two sides by nature; a one-sided opaque surface only its front.
+SurfaceResponse surface_response(const Material& material, bool front);
+
+// The ior light of `band` (an index into `bands`, or -1 for light not yet
+// split into bands) sees in `material`: the band's where it has one.
+double band_ior(const Material& material, const Bands& bands, int band);
+
+// Whether light meeting this material must from here on be followed one
+// wavelength band at a time (dispersive glass, met by light of no band yet).
+inline bool splits_into_bands(const Material& material, int band) {
+  return band < 0 && material.kind == MaterialKind::Glass && material.dispersive();
+}
+
+// A dielectric interface as light arriving on one side of it sees it: a thin
+// sheet (two interfaces close together: reflectance 2R / (1 + R), light passes
+// straight through) or one side of a solid (indices n1 on the light's side, n2
+// beyond).
+class Interface {
+ public:
+  // `normal` is the surface's geometric normal (any length), `front` whether
+  // the light arrives on its side, `ior` the material's for this light.
+  Interface(const Material& material, const Vec3& normal, bool front, double ior);
+
+  // The Fresnel reflectance for light along unit direction d.
+  double reflectance(const Vec3& d) const;
+  // The direction light along unit d leaves in through the surface; none past
+  // the critical angle (total internal reflection).
+  std::optional<Vec3> transmitted(const Vec3& d) const;
+
+  const Vec3& facing() const { return facing_; }  // unit normal toward the light
+  bool thin() const { return thin_; }
+
+ private:
+  Vec3 facing_;
+  double ior_, n1_, n2_;
+  bool thin_;
+};
+
+// The medium (an index into the scene's materials; -1 for air) that light in
+// `current` is in once refracted through a surface of material `material`
+// arriving on its front or back: a solid's surface is entered through its
+// front and left through its back; a thin sheet keeps the medium. Reflections
+// keep it too.
+int medium_beyond(int current, int material, const Material& mat, bool front);
+
+// Length of the path inside a medium, from the plane `entry` (where a beam
+// from `apex` entered it) to the point x, along the beam's ray through x.
+double path_in_medium(const Apex& apex, const PointPlane& entry, const Vec3& x);
+
+// Beer-Lambert: the fraction of light left after `length` in a medium with
+// extinction coefficients `extinction` (1/m per channel).
+Spectrum transmittance(const Spectrum& extinction, double length);
+
+// Unpolarised Fresnel reflectance of a smooth dielectric interface for light
+// arriving with cosine cos_i (> 0) to the normal, from index n1 into index n2.
+// 1 beyond the critical angle (total internal reflection).
+double fresnel_dielectric(double cos_i, double n1, double n2);
+
+// Reflectance of a thin-walled sheet (two interfaces, inner bounces summed):
+// 2R / (1 + R), with R the single interface's (shared/SCENES.md).
+double fresnel_thin_sheet(double cos_i, double ior);
+
+// Mirror reflection of direction d about the plane with normal n (any length).
+Vec3 reflect(const Vec3& d, const Vec3& n);
+
+// Refraction of unit direction d through the plane with unit normal n facing
+// the incoming side (d . n < 0), from index n1 into n2; none past the critical
+// angle.
+std::optional<Vec3> refract(const Vec3& d, const Vec3& n, double n1, double n2);
+
+// The point nearest, in least squares, to the lines through points[i] along
+// unit dirs[i]; the virtual apex of a refracted beam. `error` is the largest
+// angle (radians) between dirs[i] and the ray from the apex to points[i].
+Vec3 fit_virtual_apex(const std::vector<Vec3>& points, const std::vector<Vec3>& dirs, double& error);
+
+}  // namespace frustra
