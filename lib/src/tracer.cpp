@@ -1,8 +1,11 @@
-// The light pass loop. Each primary beam is processed depth first: a beam with
-// too many candidates is quartered and its children processed in turn (in
-// parallel where TBB has idle threads), otherwise it is split and its fragments
-// booked. Results are combined in tree order, so the output does not depend on
-// the number of threads, and nothing but the output grows with the tree.
+// The light pass loop. Each primary beam is traced depth first: a beam with
+// too many candidates is quartered where that pays and its quarters traced in
+// turn (in parallel where TBB has idle threads); otherwise it is split, and its
+// parts go through the stages of LightPass::trace (measured, corrected to
+// partition the beam, booked by the surface they meet, their children named
+// and traced). Results are combined in tree order, so the output does not
+// depend on the number of threads, and nothing but the output grows with the
+// tree.
 #include "frustra/tracer.h"
 
 #include "frustra/lights.h"
@@ -277,7 +280,7 @@ class LightPass {
     name_children(beam, sink.children);
     share_budget(beam, sink.children);
     out.count_predicates(before);
-    if (observed) options_.on_split({beam, candidates, *observed, out.ledger, sink.children, in_split});
+    if (observed) notify(beam, candidates, *observed, sink, in_split);
     report_progress(sink.ended);
     std::vector<BeamResult> children = trace_children(sink.children);
     out.append(children);
@@ -433,6 +436,12 @@ class LightPass {
     for (const Beam& c : children) spawned += flux.emplace_back(magnitude(c.intensity) * measure(c, c.base()));
     for (std::size_t i = 0; i < children.size(); ++i)
       children[i].budget = spawned > 0.0 ? std::max(0.0, beam.budget - 1.0) * flux[i] / spawned : 0.0;
+  }
+
+  // Shows the split to the options' observer: what it booked and spawned.
+  void notify(const Beam& beam, const std::vector<int>& candidates, const SplitResult& split, const SplitSink& sink,
+              const PredicateStats& in_split) const {
+    options_.on_split({beam, candidates, split, sink.out.ledger, sink.children, in_split});
   }
 
   void report_progress(double ended) {

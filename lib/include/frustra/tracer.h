@@ -1,7 +1,7 @@
 // The light pass: primary beams of every light are split against the scene,
 // depth first; each fragment's light is deposited as a footprint (diffuse),
-// reflected as a child beam (mirror) or absorbed, and every ending is booked in
-// the ledger.
+// sent on as reflected and refracted child beams (mirror, glass) or absorbed,
+// and every ending is booked in the ledger.
 #pragma once
 
 #include "frustra/export.h"
