@@ -2,6 +2,7 @@
 // back through views (footprints.h), and the on-plane memo's release of what
 // a large split grew (on_plane_memo.h).
 #include "frustra/footprints.h"
+#include "footprint_arena.h"
 #include "on_plane_memo.h"
 
 #include <gtest/gtest.h>
@@ -108,7 +109,7 @@ TEST(Footprints, ArenaKeepsEveryFootprintAsWritten) {
   EXPECT_GT(arenas[1].reserved_bytes(), 0u);
   arenas.push_back(std::move(moved));
 
-  const FootprintList list(stored, std::move(arenas));
+  const FootprintList list = footprint_list(stored, std::move(arenas));
   const FootprintList copy = list;
   ASSERT_EQ(list.size(), written.size());
   EXPECT_GE(list.bytes(), used);

@@ -1,5 +1,6 @@
 #include "frustra/footprints.h"
 
+#include "footprint_arena.h"
 #include "surface_optics.h"
 
 #include "frustra/scene.h"
@@ -139,12 +140,13 @@ std::byte* FootprintArena::take(std::size_t bytes) {
   return at;
 }
 
-std::size_t FootprintList::bytes() const {
-  std::size_t b = items_.capacity() * sizeof(const Footprint*);
-  if (arenas_)
-    for (const FootprintArena& a : *arenas_) b += a.used_bytes();
-  return b;
+FootprintList footprint_list(std::vector<const Footprint*> items, std::vector<FootprintArena> arenas) {
+  std::size_t used = 0;
+  for (const FootprintArena& a : arenas) used += a.used_bytes();
+  return FootprintList(std::move(items), std::make_shared<const std::vector<FootprintArena>>(std::move(arenas)), used);
 }
+
+std::size_t FootprintList::bytes() const { return items_.capacity() * sizeof(const Footprint*) + storage_bytes_; }
 
 FootprintIndex::FootprintIndex(const FootprintList& footprints,
                                std::span<const Triangle> triangles)

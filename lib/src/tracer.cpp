@@ -13,6 +13,7 @@
 #include "splitter.h"
 #include "floating_point.h"
 #include "dcheck.h"
+#include "footprint_arena.h"
 #include "predicate_state.h"
 #include "surface_optics.h"
 
@@ -909,7 +910,7 @@ LightTransport trace_lights(const Scene& scene, const TraceOptions& options) {
     results[i].ledger = {};
     all.append(std::move(results[i]));
   }
-  out.footprints = FootprintList(std::move(all.footprints), pass.take_arenas());
+  out.footprints = footprint_list(std::move(all.footprints), pass.take_arenas());
   out.stats = all.stats;
   out.stats.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

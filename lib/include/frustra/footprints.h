@@ -53,61 +53,16 @@ struct FRUSTRA_API Footprint {
   PolygonList pieces;                 // convex, on the triangle, inside positive
 };
 
-// Where footprints are written: each one, with its pieces, its section, its
-// medium entry and its beam's id, in one stretch of a block, never moved or
-// freed until the arena (or the list it is handed to) goes. The light pass
-// keeps one per thread. Its output is long-lived and arrives in small pieces
-// between the splits' short-lived buffers: held in allocations of their own,
-// those pinned as much free memory again as the output (a 1M-triangle scene).
-class FRUSTRA_API FootprintArena {
- public:
-  FootprintArena() = default;
-  // A moved-from arena is empty: its open block went with the blocks.
-  FootprintArena(FootprintArena&& o) noexcept { *this = std::move(o); }
-  FootprintArena& operator=(FootprintArena&& o) noexcept {
-    blocks_ = std::move(o.blocks_);
-    o.blocks_.clear();
-    next_ = std::exchange(o.next_, nullptr);
-    end_ = std::exchange(o.end_, nullptr);
-    next_block_ = std::exchange(o.next_block_, kFirstBlock);
-    reserved_ = std::exchange(o.reserved_, 0);
-    used_total_ = std::exchange(o.used_total_, 0);
-    return *this;
-  }
-
-  // A copy of `record` whose views point at copies of the rest, here.
-  const Footprint& add(const Footprint& record, std::string_view beam, PolygonView section,
-                       const PointPlane* medium_entry, std::span<const ConvexPolygon> pieces);
-
-  // Bytes taken from the allocator, and of those, bytes in use.
-  std::size_t reserved_bytes() const { return reserved_; }
-  std::size_t used_bytes() const { return used_total_; }
-
- private:
-  // Blocks grow from the first size to the largest by doubling; a footprint
-  // bigger than that has a block of its own.
-  static constexpr std::size_t kFirstBlock = std::size_t(64) << 10;
-  static constexpr std::size_t kLargestBlock = std::size_t(4) << 20;
-
-  std::byte* take(std::size_t bytes);
-
-  std::vector<std::unique_ptr<std::byte[]>> blocks_;
-  std::byte* next_ = nullptr;  // free space in the last block: [next_, end_)
-  std::byte* end_ = nullptr;
-  std::size_t next_block_ = kFirstBlock;
-  std::size_t reserved_ = 0, used_total_ = 0;
-};
-
-// The footprints of a light pass, in its order, with the arenas they lie in.
-// Copies share the arenas (footprints are never changed once stored).
+// The footprints of a light pass, in its order, with the storage they lie in
+// (the light pass's arenas). Copies share the storage (footprints are never
+// changed once stored).
 class FRUSTRA_API FootprintList {
  public:
   FootprintList() = default;
-  // The footprints `items` (in this order), which lie in `arenas`: the list
-  // takes those over.
-  FootprintList(std::vector<const Footprint*> items, std::vector<FootprintArena> arenas)
-      : items_(std::move(items)),
-        arenas_(std::make_shared<const std::vector<FootprintArena>>(std::move(arenas))) {}
+  // The footprints `items` (in this order), which lie in `storage`, of
+  // `storage_bytes` in use: the list keeps it alive.
+  FootprintList(std::vector<const Footprint*> items, std::shared_ptr<const void> storage, std::size_t storage_bytes)
+      : items_(std::move(items)), storage_(std::move(storage)), storage_bytes_(storage_bytes) {}
 
   std::size_t size() const { return items_.size(); }
   bool empty() const { return items_.empty(); }
@@ -136,7 +91,8 @@ class FRUSTRA_API FootprintList {
 
  private:
   std::vector<const Footprint*> items_;
-  std::shared_ptr<const std::vector<FootprintArena>> arenas_;
+  std::shared_ptr<const void> storage_;
+  std::size_t storage_bytes_ = 0;
 };
 
 // The irradiance footprint `f` brings to its point x (on its pieces), with
