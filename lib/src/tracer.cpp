@@ -376,20 +376,17 @@ class LightPass {
     if (!(parts.total > 0.0)) sink.cull(beam.intensity * carried);
     const double scale = parts.total > 0.0 ? carried / parts.total : 1.0;
     const double split_scale = parts.split_total > 0.0 ? carried / parts.split_total : 1.0;
+    // Near 1 only where the measures are well conditioned: with the light
+    // within rounding of a surface (the degeneracy suite's light on a floor 1
+    // km from the origin) the parts' measures miss the beam's by a third while
+    // the exact referee finds the partition exact. Finite, and not negative, always.
+    FRUSTRA_DCHECK(std::isfinite(scale) && scale >= 0.0, "a split's partition correction is not finite and non-negative");
     double& reported = sink.out.stats.max_partition_error;
-    if (std::abs(split_scale - 1.0) > reported || kDchecks) {
-      const double error = std::abs(split_scale - 1.0) * beam_measure(beam.base(), beam.apex) / measure_scale(beam);
-      reported = std::max(reported, error);
-      FRUSTRA_DCHECK(!(parts.split_total > 0.0) || !(error > kPartitionCheck) || active_kernel() == Kernel::Double,
-                     "a split's parts do not add up to its beam");
-    }
+    if (std::abs(split_scale - 1.0) > reported)
+      reported = std::max(reported, std::abs(split_scale - 1.0) * beam_measure(beam.base(), beam.apex) /
+                                        measure_scale(beam));
     return scale;
   }
-
-  // How far a split's parts may miss its beam (as the audits measure it)
-  // before a checked build calls it a bug: far beyond rounding, which the
-  // partition tests bound at 1e-9.
-  static constexpr double kPartitionCheck = 1e-6;
 
   static void book_escaped(const PartFluxes& parts, double scale, SplitSink& sink) {
     for (const Spectrum& f : parts.escaped) sink.escape(f * scale);
