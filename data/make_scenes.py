@@ -130,6 +130,27 @@ def blender_like():
     write("loader/blender_like.gltf", g)
 
 
+def smooth():
+    # Vertex normals: a quad whose shared vertices lean outwards (smooth),
+    # instanced stretched along x and mirrored; and a triangle whose normals
+    # are zero (unusable: flat, with a warning).
+    b = Buffer()
+    corners = [(-1, 0, -1), (-1, 0, 1), (1, 0, 1), (1, 0, -1)]
+    p = b.positions(corners)
+    n = b.add("3f", [normalise((x, 4, z)) for x, _, z in corners], 5126, "VEC3")
+    i = b.indices([0, 1, 2, 0, 2, 3])
+    q = b.positions([(3, 0, -1), (3, 0, 1), (5, 0, 1)])
+    z = b.add("3f", [(0, 0, 0)] * 3, 5126, "VEC3")
+    meshes = [{"name": "Smooth", "primitives": [{"attributes": {"POSITION": p, "NORMAL": n}, "indices": i}]},
+              {"name": "Broken", "primitives": [{"attributes": {"POSITION": q, "NORMAL": z}}]}]
+    nodes = [{"name": "stretched", "mesh": 0, "scale": [2, 1, 1]},
+             {"name": "mirrored", "mesh": 0, "scale": [-1, 1, 1], "translation": [0, 0, 5]},
+             {"name": "broken", "mesh": 1},
+             light_node(0, (0, 3, 0)), camera_node((0, 3, 8))]
+    write("loader/smooth.gltf", gltf(meshes, nodes, b.buffers(), b.accessors, b.views,
+                                     [{"type": "point", "intensity": 683.0}], CAMERA))
+
+
 def half_sqrt():
     return math.sqrt(0.5)
 
@@ -589,6 +610,7 @@ if __name__ == "__main__":
     strip_and_fan()
     hierarchy()
     blender_like()
+    smooth()
     materials()
     glb()
     checker()

@@ -7,6 +7,7 @@
 // can be slivers, whose rounding the tracer corrects and reports).
 #include "frustra/gltf_loader.h"
 #include "scene_generator.h"
+#include "splitter.h"
 #include "frustra/tracer.h"
 
 #include <cmath>

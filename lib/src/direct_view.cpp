@@ -204,7 +204,10 @@ class TileView {
       if (part.empty() || !project(part, piece_)) continue;
       over_pixels(piece_, [&](DirectPixel& p, const Polygon2& part) {
         p.exact += reflectance * integrate(part, [&](const Point2& c) {
-          return footprint_irradiance(scene_, fp, on_plane(tri, c), n);
+          const Vec3 x = on_plane(tri, c);
+          if (tri.shading < 0) return footprint_irradiance(scene_, fp, x, n);
+          const Vec3 shading = scene_.shading_normal(f.triangle, x);
+          return footprint_irradiance(scene_, fp, x, n, &shading);
         });
       });
     }

@@ -280,14 +280,18 @@ void FootprintIndex::pieces_near(int tri, bool front, const Bounds3& box, std::v
             out.end());
 }
 
-Spectrum footprint_irradiance(const Scene& scene, const Footprint& f, const Vec3& x, const Vec3& unit_normal) {
+Spectrum footprint_irradiance(const Scene& scene, const Footprint& f, const Vec3& x, const Vec3& unit_normal,
+                              const Vec3* shading) {
   const Spectrum medium =
       f.medium_entry ? transmittance(f.extinction, path_in_medium(f.apex, *f.medium_entry, x)) : Spectrum(1.0);
-  if (f.apex.at_infinity) return f.intensity * medium * std::abs(glm::dot(unit_normal, f.apex.p));
+  // The cosine of the light's arrival to the shading normal, on the lit side.
+  auto shaded = [&](const Vec3& travel) { return std::max(0.0, (f.front ? -1.0 : 1.0) * glm::dot(*shading, travel)); };
+  if (f.apex.at_infinity)
+    return f.intensity * medium * (shading ? shaded(f.apex.p) : std::abs(glm::dot(unit_normal, f.apex.p)));
   const Vec3 d = x - f.apex.p;
   const double r2 = glm::dot(d, d);
   const double r = std::sqrt(r2);
-  const double cos_theta = std::abs(glm::dot(unit_normal, d)) / r;
+  const double cos_theta = (shading ? shaded(d) : std::abs(glm::dot(unit_normal, d))) / r;
   const double fall = f.axis ? scene.lights[f.light].falloff(d / r, *f.axis) : 1.0;
   return f.intensity * medium * (f.density * fall * cos_theta / r2);
 }
@@ -297,9 +301,11 @@ Spectrum FootprintIndex::irradiance(const Scene& scene, int tri, const Vec3& x, 
   Spectrum e(0.0);
   if (tri < 0 || std::size_t(tri) >= scene.triangles.size()) return e;
   const Vec3 n = glm::normalize(scene.triangles[tri].normal());
+  std::optional<Vec3> shading;
+  if (scene.triangles[tri].shading >= 0) shading = scene.shading_normal(tri, x);
   for_each_lighting(tri, x, front, [&](std::uint32_t i, const Footprint& f) {
     if (signature) *signature += signatures_[i];
-    e += footprint_irradiance(scene, f, x, n);
+    e += footprint_irradiance(scene, f, x, n, shading ? &*shading : nullptr);
   });
   return e;
 }

@@ -44,6 +44,30 @@ const std::set<std::string> kMaterialExtensions = {
 // perfectly smooth specular surfaces (shared/SCENES.md).
 constexpr double kSmoothRoughness = 0.01;
 
+// Vertex normals within this angle (radians) of their triangle's face normal
+// are that normal (a flat-shaded export, rounded to float): the triangle is
+// flat and takes exactly the flat path. 1e-5 is a hundred times float32's
+// rounding of a unit normal.
+constexpr double kFlatNormalAngle = 1e-5;
+
+// What a triangle's vertex normals make of it.
+enum class Shading { Flat, Smooth, Unusable };
+
+// `n`: unit world-space normals at the triangle's vertices, in its order (zero
+// where the file's normal was not usable). Unusable when one is zero or faces
+// away from the triangle's front (the shading would be black there).
+Shading classify_normals(const Triangle& tri, const std::array<Vec3, 3>& n) {
+  const Vec3 face = glm::normalize(tri.normal());
+  const double flat_cos = std::cos(kFlatNormalAngle);
+  bool flat = true;
+  for (const Vec3& v : n) {
+    const double c = glm::dot(v, face);
+    if (!(c > 0.0)) return Shading::Unusable;
+    flat = flat && c >= flat_cos;
+  }
+  return flat ? Shading::Flat : Shading::Smooth;
+}
+
 // Images are decoded as the file is parsed (tinygltf hands over the bytes);
 // one that cannot be decoded fails the load only if a material uses it.
 struct DecodedImages {
@@ -542,7 +566,7 @@ void Loader::load_mesh(int mesh, const Mat4& world, int node) {
                                 std::to_string(m_->meshes.size()) + " meshes)");
   const bool flip = glm::determinant(world) < 0.0;  // mirrored instance: winding reverses
   const tinygltf::Mesh& src = m_->meshes[mesh];
-  bool normals_warned = false;
+  bool normals_warned = false, smooth_mesh = false;
   for (std::size_t pi = 0; pi < src.primitives.size(); ++pi) {
     const tinygltf::Primitive& prim = src.primitives[pi];
     const std::string element = at("meshes", mesh) + "." + at("primitives", pi);
@@ -621,13 +645,21 @@ void Loader::load_mesh(int mesh, const Mat4& world, int node) {
       for (double u : uvs)
         if (!std::isfinite(u)) fail(element + "." + set, "has a NaN or infinite coordinate");
     }
-    // Vertex normals are ignored: warn once per mesh when they disagree with the faces.
-    std::vector<double> normals;
+    // Vertex normals, in world space (by the inverse transpose), unit; a
+    // normal that is not finite or has no length is none.
+    std::vector<Vec3> normals;
     auto nit = prim.attributes.find("NORMAL");
-    if (nit != prim.attributes.end() && !normals_warned) {
+    if (nit != prim.attributes.end()) {
       std::size_t nn;
-      normals = read_accessor(nit->second, element + ".NORMAL", comps, nn);
+      const std::vector<double> raw = read_accessor(nit->second, element + ".NORMAL", comps, nn);
       if (comps != 3 || nn != nverts) fail(element + ".NORMAL", "must be VEC3 with one normal per vertex");
+      const glm::dmat4 to_world = glm::transpose(glm::inverse(world));
+      normals.resize(nverts);
+      for (std::size_t i = 0; i < nverts; ++i) {
+        const Vec3 w = Vec3(to_world * glm::dvec4(raw[3 * i], raw[3 * i + 1], raw[3 * i + 2], 0.0));
+        const double length = glm::length(w);
+        normals[i] = std::isfinite(length) && length > 0.0 ? w / length : Vec3(0.0);
+      }
     }
     for (const auto& t : tris) {
       Triangle tri;
@@ -645,22 +677,30 @@ void Loader::load_mesh(int mesh, const Mat4& world, int node) {
         ++scene_.degenerate_triangles;
         continue;
       }
-      if (!normals.empty() && !normals_warned) {
-        const Vec3 face = glm::normalize(glm::cross(verts[t[1]] - verts[t[0]], verts[t[2]] - verts[t[0]]));
-        for (int k = 0; k < 3 && !normals_warned; ++k) {
-          const Vec3 vn(normals[3 * t[k]], normals[3 * t[k] + 1], normals[3 * t[k] + 2]);
-          const Vec3 wn = Vec3(glm::transpose(glm::inverse(world)) * glm::dvec4(vn, 0.0));
-          // A reporting threshold only (no geometry depends on it): 1 degree.
-          if (glm::length(wn) > 0.0 && glm::dot(glm::normalize(wn), face) * (flip ? -1.0 : 1.0) < 0.99985) {
-            warn(at("meshes", mesh) + " ('" + src.name + "'): vertex normals differ from the face normals; "
-                 "frustra ignores them and renders the triangles flat");
+      if (!normals.empty()) {
+        const std::array<Vec3, 3> n = {normals[t[0]], normals[t[1]], normals[t[2]]};
+        switch (classify_normals(tri, flip ? std::array<Vec3, 3>{n[0], n[2], n[1]} : n)) {
+          case Shading::Flat:
+            break;
+          case Shading::Smooth:
+            tri.shading = int(scene_.vertex_normals.size());
+            scene_.vertex_normals.push_back(flip ? std::array<Vec3, 3>{n[0], n[2], n[1]} : n);
+            smooth_mesh = true;
+            break;
+          case Shading::Unusable:
+            if (!normals_warned)
+              warn(element + ".NORMAL: vertex normals that are zero, not finite, or face away from their "
+                   "triangle; those triangles are flat");
             normals_warned = true;
-          }
+            break;
         }
       }
       scene_.triangles.push_back(tri);
     }
   }
+  if (smooth_mesh)
+    warn(at("meshes", mesh) + " ('" + src.name + "'): smooth (vertex normals): the camera shades, reflects and "
+         "refracts by them; the light pass still traces its triangles flat");
 }
 
 Scene Loader::load(const tinygltf::Model& model, const std::string& reader_warnings) {

@@ -83,11 +83,15 @@ class CameraPaths {
       switch (surface_response(mat, hit.front)) {
         case SurfaceResponse::Absorbs:
           return Spectrum(0.0);
-        case SurfaceResponse::Mirror:
+        case SurfaceResponse::Mirror: {
           r.weight *= mat.base_color;
-          r.ray = {x, reflect(r.ray.dir, tri.normal())};
+          const Vec3 n = tri.shading < 0 ? tri.normal()
+                                         : mirror_normal(glm::normalize(r.ray.dir), glm::normalize(tri.normal()),
+                                                         scene_.shading_normal(hit.triangle, x), hit.front);
+          r.ray = {x, reflect(r.ray.dir, n)};
           r.from = hit.triangle;
           continue;
+        }
         case SurfaceResponse::Dielectric:
           return through_glass(r, hit, x, signature);
         case SurfaceResponse::Diffuse:
@@ -113,9 +117,12 @@ class CameraPaths {
       }
       return l;
     }
-    const Vec3 n = tri.normal();
     const Vec3 d = glm::normalize(r.ray.dir);
-    const Interface glass(mat, n, hit.front, band_ior(mat, bands_, r.band));
+    const double ior = band_ior(mat, bands_, r.band);
+    const Interface glass = tri.shading < 0 ? Interface(mat, tri.normal(), hit.front, ior)
+                                            : interface_at(mat, glm::normalize(tri.normal()),
+                                                           scene_.shading_normal(hit.triangle, x), hit.front, ior, d);
+    const Vec3 n = tri.shading < 0 ? tri.normal() : glass.facing();
     const double f = glass.reflectance(d);
     CameraRay next = r;
     next.bounces = r.bounces + 1;

@@ -51,16 +51,20 @@ Spectrum Light::flux() const {
 
 void Scene::finalise() { bvh.build(triangles); }
 
+Vec3 Scene::shading_normal(int tri, const Vec3& x) const {
+  const Triangle& t = triangles[tri];
+  if (t.shading < 0) return glm::normalize(t.normal());
+  const std::array<Vec3, 3>& n = vertex_normals[std::size_t(t.shading)];
+  const Vec3 b = t.barycentric(x);
+  return glm::normalize(n[0] * b[0] + n[1] * b[1] + n[2] * b[2]);
+}
+
 Spectrum Scene::albedo(int tri, const Vec3& x) const {
   const Triangle& t = triangles[tri];
   const Material& m = materials[t.material];
   if (m.base_color_texture < 0) return m.base_color;
-  // Barycentric coordinates of x (on the triangle's plane) by sub-areas.
-  const Vec3 n = t.normal();
-  const double nn = glm::dot(n, n);
-  const double b1 = glm::dot(glm::cross(x - t.v[0], t.v[2] - t.v[0]), n) / nn;
-  const double b2 = glm::dot(glm::cross(t.v[1] - t.v[0], x - t.v[0]), n) / nn;
-  const glm::dvec2 uv = t.uv[0] * (1.0 - b1 - b2) + t.uv[1] * b1 + t.uv[2] * b2;
+  const Vec3 b = t.barycentric(x);
+  const glm::dvec2 uv = t.uv[0] * b[0] + t.uv[1] * b[1] + t.uv[2] * b[2];
   return m.base_color * textures[m.base_color_texture].sample(uv);
 }
 

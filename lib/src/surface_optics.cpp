@@ -36,6 +36,31 @@ std::optional<Vec3> Interface::transmitted(const Vec3& d) const {
   return thin_ ? std::optional<Vec3>(d) : refract(d, facing_, n1_, n2_);
 }
 
+namespace {
+
+// Whether, at normal n (unit, front side), light along d arriving on `front`
+// comes from the right side and reflects back to it across the geometric surface.
+bool reflects_on_its_side(const Vec3& d, const Vec3& geometric, const Vec3& n, bool front) {
+  const double side = front ? 1.0 : -1.0;
+  return side * glm::dot(d, n) < 0.0 && side * glm::dot(reflect(d, n), geometric) > 0.0;
+}
+
+}  // namespace
+
+Vec3 mirror_normal(const Vec3& d, const Vec3& geometric, const Vec3& shading, bool front) {
+  return reflects_on_its_side(d, geometric, shading, front) ? shading : geometric;
+}
+
+Interface interface_at(const Material& material, const Vec3& geometric, const Vec3& shading, bool front,
+                       double ior, const Vec3& d) {
+  if (reflects_on_its_side(d, geometric, shading, front)) {
+    const Interface smooth(material, shading, front, ior);
+    const std::optional<Vec3> t = smooth.transmitted(d);
+    if (!t || (front ? -1.0 : 1.0) * glm::dot(*t, geometric) > 0.0) return smooth;
+  }
+  return Interface(material, geometric, front, ior);
+}
+
 int medium_beyond(int current, int material, const Material& mat, bool front) {
   if (mat.thin_walled) return current;
   return front ? material : -1;

@@ -62,6 +62,20 @@ class Interface {
   bool thin_;
 };
 
+// Smooth surfaces: the normal a specular interaction uses at a point whose
+// unit geometric normal is `geometric` and unit shading normal (interpolated
+// vertex normals) `shading`, both on the surface's front side, for light along
+// unit d arriving on side `front`. The shading normal, unless with it the
+// light would arrive from behind that normal or its reflection would leave
+// through the surface: then the geometric normal (the wrong-side rule: a
+// shading normal never sends light through a surface it bounces off).
+Vec3 mirror_normal(const Vec3& d, const Vec3& geometric, const Vec3& shading, bool front);
+// The same for glass: the interface at the shading normal, unless by the rule
+// above, or because its refraction would not pass through the surface, it
+// must be the geometric one.
+Interface interface_at(const Material& material, const Vec3& geometric, const Vec3& shading, bool front,
+                       double ior, const Vec3& d);
+
 // The medium (an index into the scene's materials; -1 for air) that light in
 // `current` is in once refracted through a surface of material `material`
 // arriving on its front or back: a solid's surface is entered through its

@@ -96,8 +96,13 @@ class FRUSTRA_API FootprintList {
 };
 
 // The irradiance footprint `f` brings to its point x (on its pieces), with
-// `unit_normal` its triangle's unit normal.
-FRUSTRA_API Spectrum footprint_irradiance(const Scene& scene, const Footprint& f, const Vec3& x, const Vec3& unit_normal);
+// `unit_normal` its triangle's unit normal. With `shading` (a smooth
+// triangle's unit shading normal at x, front side), the cosine is taken
+// to it instead, and is 0 where the light arrives from behind it: what the
+// camera shows of a smooth diffuse surface. The light pass books the flux the
+// geometry receives either way.
+FRUSTRA_API Spectrum footprint_irradiance(const Scene& scene, const Footprint& f, const Vec3& x, const Vec3& unit_normal,
+                                          const Vec3* shading = nullptr);
 
 class FRUSTRA_API FootprintIndex {
  public:

@@ -14,6 +14,7 @@
 #include <memory>
 #include <optional>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -96,6 +97,9 @@ struct FRUSTRA_API Scene {
   std::vector<Light> lights;
   std::vector<Camera> cameras;
   std::vector<Texture> textures;
+  // The unit vertex normals of smooth triangles (Triangle::shading), in world
+  // space, on the side of each triangle's front.
+  std::vector<std::array<Vec3, 3>> vertex_normals;
   std::size_t degenerate_triangles = 0;  // zero-area triangles left out
   std::vector<std::string> warnings;     // what was ignored or assumed while loading
   Bvh bvh;
@@ -107,6 +111,10 @@ struct FRUSTRA_API Scene {
   // Throws std::logic_error naming `pass` unless finalised.
   void require_finalised(const char* pass) const;
   Bounds3 bounds() const { return bvh.bounds(); }
+  // The unit shading normal of triangle `tri` at its point x, on the side of
+  // its front: its vertex normals interpolated (barycentric, renormalised), or
+  // its geometric normal when it is flat.
+  Vec3 shading_normal(int tri, const Vec3& x) const;
   // The albedo of triangle `tri` at its point x: base colour times texture.
   Spectrum albedo(int tri, const Vec3& x) const;
   // The camera whose name or node name is `name`, or the first one; throws

@@ -1,4 +1,5 @@
-// A flat scene triangle in world space.
+// A flat scene triangle in world space, with the vertex normals of a smooth
+// surface where its mesh has them.
 #pragma once
 
 #include "frustra/export.h"
@@ -17,7 +18,19 @@ struct FRUSTRA_API Triangle {
   int mesh = -1;       // glTF mesh index, for messages
   int primitive = -1;  // primitive index within the mesh
   glm::dvec2 uv[3]{};  // texture coordinates (those its material's texture uses)
+  // Index into Scene::vertex_normals of its shading normals, or -1 when it is
+  // flat (its geometric normal everywhere).
+  int shading = -1;
   Vec3 normal() const { return glm::cross(v[1] - v[0], v[2] - v[0]); }
+  // Barycentric coordinates of x, a point of its plane, by sub-areas:
+  // x = b0 v0 + b1 v1 + b2 v2 with b0 + b1 + b2 = 1.
+  Vec3 barycentric(const Vec3& x) const {
+    const Vec3 n = normal();
+    const double nn = glm::dot(n, n);
+    const double b1 = glm::dot(glm::cross(x - v[0], v[2] - v[0]), n) / nn;
+    const double b2 = glm::dot(glm::cross(v[1] - v[0], x - v[0]), n) / nn;
+    return {1.0 - b1 - b2, b1, b2};
+  }
   Bounds3 bounds() const {
     Bounds3 b;
     for (const Vec3& p : v) b.extend(p);
