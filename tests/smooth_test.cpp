@@ -5,6 +5,7 @@
 #include "frustra/renderer.h"
 #include "frustra/tracer.h"
 #include "support/scene_builder.h"
+#include "surface_optics.h"
 
 #include <gtest/gtest.h>
 
@@ -143,6 +144,65 @@ TEST(Smooth, MirrorReflectsAboutTheShadingNormalOrByTheWrongSideRule) {
     const Film film = render_camera(s, index, o);
     const double want = beta < kPi / 4.0 ? 0.9 * 1.0 : 0.9 * 0.5;
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(film.at(1, 1)[c], want, 1e-12) << "beta " << beta;
+  }
+}
+
+// A glass slab (ior 1.5, 1 m thick) whose top's shading normals lean by
+// gamma, seen straight down over a far floor of glowing strips: the camera's
+// ray refracts into it about the shading normal and out of its flat bottom,
+// and lands where Snell's law at those normals sends it, weighted by both
+// Fresnel transmissions. Leaning by 60 degrees, the reflection about the
+// shading normal would leave through the glass: by the wrong-side rule the
+// interface is the geometric one, and the ray goes straight through (with
+// its inner reflections, (1 - R)^2 (1 + R^2) to the camera's weight cut-off).
+TEST(Smooth, GlassRefractsAboutTheShadingNormalOrByTheWrongSideRule) {
+  for (const double gamma : {0.2, 1.05}) {
+    Scene s;
+    const int glass = add_material(s, Spectrum(1.0), MaterialKind::Glass);
+    s.materials[glass].thin_walled = false;
+    s.materials[glass].ior = 1.5;
+    add_quad(s, {-1, 0, -1}, {-1, 0, 1}, {1, 0, 1}, {1, 0, -1}, glass);      // top, up
+    add_quad(s, {-1, -1, -1}, {1, -1, -1}, {1, -1, 1}, {-1, -1, 1}, glass);  // bottom, down
+    add_quad(s, {-1, -1, -1}, {-1, 0, -1}, {1, 0, -1}, {1, -1, -1}, glass);  // sides, out
+    add_quad(s, {-1, -1, 1}, {1, -1, 1}, {1, 0, 1}, {-1, 0, 1}, glass);
+    add_quad(s, {-1, -1, -1}, {-1, -1, 1}, {-1, 0, 1}, {-1, 0, -1}, glass);
+    add_quad(s, {1, -1, -1}, {1, 0, -1}, {1, 0, 1}, {1, -1, 1}, glass);
+    const Vec3 lean{std::sin(gamma), std::cos(gamma), 0.0};
+    for (int t = 0; t < 2; ++t) {
+      s.triangles[std::size_t(t)].shading = int(s.vertex_normals.size());
+      s.vertex_normals.push_back({lean, lean, lean});
+    }
+    // Where the smooth path lands on the floor at y = -3, by Snell's law.
+    const Vec3 down{0, -1, 0};
+    const Vec3 t1 = *refract(down, lean, 1.0, 1.5);
+    const Vec3 p1 = t1 * (1.0 / -t1.y);
+    const Vec3 t2 = *refract(t1, {0, 1, 0}, 1.5, 1.0);
+    const double x2 = p1.x + t2.x * (2.0 / -t2.y);
+    const int strip = add_material(s, Spectrum(0.0), MaterialKind::Diffuse, true);
+    s.materials[strip].emission = Spectrum(1.0);
+    const int below = add_material(s, Spectrum(0.0), MaterialKind::Diffuse, true);
+    s.materials[below].emission = Spectrum(0.5);
+    add_quad(s, {x2 - 0.03, -3, -1}, {x2 + 0.03, -3, -1}, {x2 + 0.03, -3, 1}, {x2 - 0.03, -3, 1}, strip);
+    add_quad(s, {-0.03, -3, -1}, {0.03, -3, -1}, {0.03, -3, 1}, {-0.03, -3, 1}, below);
+    add_point_light(s, {0, -10, 0}, Spectrum(1.0));  // lights nothing the camera sees
+    add_camera(s, {0.0, 2.0, 0.0001}, {0, 0, 0}, 0.001, 1.0);
+    s.finalise();
+    const LightTransport t = trace_lights(s);
+    const FootprintIndex index(t.footprints, s.triangles);
+    RenderOptions o;
+    o.width = 4;
+    o.spp = 1;
+    o.edge_spp = 1;
+    const Film film = render_camera(s, index, o);
+    double want;
+    if (gamma < 0.5) {
+      ASSERT_LT(x2, -0.1);  // far from the straight path's strip
+      want = (1.0 - fresnel_dielectric(std::cos(gamma), 1.0, 1.5)) * (1.0 - fresnel_dielectric(-t1.y, 1.5, 1.0));
+    } else {
+      const double r = fresnel_dielectric(1.0, 1.0, 1.5);
+      want = 0.5 * (1.0 - r) * (1.0 - r) * (1.0 + r * r);
+    }
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(film.at(1, 1)[c], want, 1e-5 * want) << "gamma " << gamma;
   }
 }
 
