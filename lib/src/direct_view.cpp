@@ -5,6 +5,7 @@
 #include "surface_optics.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -164,6 +165,66 @@ class TileView {
     }
   }
 
+  // A smooth triangle's shading cosine to footprint `fp`'s light is clamped
+  // at 0 where the light arrives from behind the shading normal: a kink that
+  // the quadrature, exact to high order on smooth integrands, would meet only
+  // to second order. So a piece is cut at the terminator, where the
+  // (unnormalised) interpolated normal is square to the light's travel: on
+  // each edge that crosses it, at the root of that function (linear in the
+  // edge's parameter under parallel light, quadratic from a point), and the
+  // unlit part is dropped. Where the terminator curves (a point light) the
+  // cut is its chord: the integrand is nearly zero beside it.
+  void cut_at_terminator(const Triangle& tri, const Footprint& fp, ConvexPolygon& part) const {
+    const std::array<Vec3, 3>& vn = scene_.vertex_normals[std::size_t(tri.shading)];
+    const double side = fp.front ? -1.0 : 1.0;
+    auto normal = [&](const Vec3& x) {
+      const Vec3 b = tri.barycentric(x);
+      return vn[0] * b[0] + vn[1] * b[1] + vn[2] * b[2];
+    };
+    auto travel = [&](const Vec3& x) { return fp.apex.at_infinity ? fp.apex.p : x - fp.apex.p; };
+    auto lit = [&](const Vec3& x) { return side * glm::dot(normal(x), travel(x)); };
+    const std::size_t n = part.v.size();
+    std::vector<double> g(n);
+    bool any_lit = false, any_unlit = false;
+    for (std::size_t i = 0; i < n; ++i) {
+      g[i] = lit(part.v[i]);
+      any_lit |= g[i] > 0.0;
+      any_unlit |= !(g[i] > 0.0);
+    }
+    if (!any_unlit) return;
+    if (!any_lit) {
+      part.v.clear();
+      return;
+    }
+    // Along an edge a -> b the function is a + t (b - a) for the point and
+    // N(a) + t (N(b) - N(a)) for the normal: g(t) = c0 + c1 t + c2 t^2.
+    auto crossing = [&](const Vec3& a, const Vec3& b, double ga) {
+      const Vec3 na = normal(a), dn = normal(b) - na, ta = travel(a);
+      const Vec3 dt = fp.apex.at_infinity ? Vec3(0.0) : b - a;
+      const double c0 = ga, c1 = side * (glm::dot(na, dt) + glm::dot(dn, ta)), c2 = side * glm::dot(dn, dt);
+      double t;
+      if (c2 == 0.0) {
+        t = -c0 / c1;
+      } else {
+        // The root in [0, 1], where g changes sign: the one nearer a's side.
+        const double disc = std::sqrt(std::max(0.0, c1 * c1 - 4.0 * c2 * c0));
+        const double q = -0.5 * (c1 + std::copysign(disc, c1));
+        const double r1 = q / c2, r2 = q != 0.0 ? c0 / q : r1;
+        t = (r1 >= 0.0 && r1 <= 1.0) ? r1 : r2;
+      }
+      return a + (b - a) * std::clamp(std::isfinite(t) ? t : 0.5, 0.0, 1.0);
+    };
+    std::vector<Vec3> kept;
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t j = (i + 1) % n;
+      const bool in_i = g[i] > 0.0, in_j = g[j] > 0.0;
+      if (in_i) kept.push_back(part.v[i]);
+      if (in_i != in_j) kept.push_back(crossing(part.v[i], part.v[j], g[i]));
+    }
+    if (kept.size() < 3) kept.clear();
+    part.v = std::move(kept);
+  }
+
   // The point of triangle `tri`'s plane seen at pixel coordinates c.
   Vec3 on_plane(const Triangle& tri, const Point2& c) const {
     const Vec3 d = image_.ray(c.x, c.y).dir;
@@ -201,6 +262,7 @@ class TileView {
       const std::size_t k_count = f.polygon.v.size();
       for (std::size_t k = 0; k < k_count && !part.empty(); ++k)
         part = clip(part, {eye, f.polygon.v[k], f.polygon.v[(k + 1) % k_count]});
+      if (tri.shading >= 0) cut_at_terminator(tri, fp, part);
       if (part.empty() || !project(part, piece_)) continue;
       over_pixels(piece_, [&](DirectPixel& p, const Polygon2& part) {
         p.exact += reflectance * integrate(part, [&](const Point2& c) {
