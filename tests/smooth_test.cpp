@@ -114,6 +114,19 @@ TEST(Smooth, DiffuseShadingTakesTheShadingNormalsCosine) {
   }
 }
 
+// What the camera of `s` sees at the centre of a 4x4 image, one sample a
+// pixel, once its light is traced.
+Spectrum seen_at_centre(Scene& s) {
+  s.finalise();
+  const LightTransport t = trace_lights(s);
+  const FootprintIndex index(t.footprints, s.triangles);
+  RenderOptions o;
+  o.width = 4;
+  o.spp = 1;
+  o.edge_spp = 1;
+  return render_camera(s, index, o).at(1, 1);
+}
+
 // A mirror floor (reflectance 0.9) seen straight down, its shading normals
 // leaning by beta about z: the camera's ray reflects about the shading normal,
 // to (sin 2 beta, cos 2 beta), and sees the glowing panel there (emission 1),
@@ -134,16 +147,9 @@ TEST(Smooth, MirrorReflectsAboutTheShadingNormalOrByTheWrongSideRule) {
     add_quad(s, {-0.1, 2, -1}, {0.1, 2, -1}, {0.1, 2, 1}, {-0.1, 2, 1}, above);  // straight above
     add_point_light(s, {0, -5, 0}, Spectrum(1.0));  // lights nothing the camera sees
     add_camera(s, {0.0, 1.5, 0.0001}, {0, 0, 0}, 0.01, 1.0);
-    s.finalise();
-    const LightTransport t = trace_lights(s);
-    const FootprintIndex index(t.footprints, s.triangles);
-    RenderOptions o;
-    o.width = 4;
-    o.spp = 1;
-    o.edge_spp = 1;
-    const Film film = render_camera(s, index, o);
+    const Spectrum seen = seen_at_centre(s);
     const double want = beta < kPi / 4.0 ? 0.9 * 1.0 : 0.9 * 0.5;
-    for (int c = 0; c < 3; ++c) EXPECT_NEAR(film.at(1, 1)[c], want, 1e-12) << "beta " << beta;
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(seen[c], want, 1e-12) << "beta " << beta;
   }
 }
 
@@ -186,14 +192,7 @@ TEST(Smooth, GlassRefractsAboutTheShadingNormalOrByTheWrongSideRule) {
     add_quad(s, {-0.03, -3, -1}, {0.03, -3, -1}, {0.03, -3, 1}, {-0.03, -3, 1}, below);
     add_point_light(s, {0, -10, 0}, Spectrum(1.0));  // lights nothing the camera sees
     add_camera(s, {0.0, 2.0, 0.0001}, {0, 0, 0}, 0.001, 1.0);
-    s.finalise();
-    const LightTransport t = trace_lights(s);
-    const FootprintIndex index(t.footprints, s.triangles);
-    RenderOptions o;
-    o.width = 4;
-    o.spp = 1;
-    o.edge_spp = 1;
-    const Film film = render_camera(s, index, o);
+    const Spectrum seen = seen_at_centre(s);
     double want;
     if (gamma < 0.5) {
       ASSERT_LT(x2, -0.1);  // far from the straight path's strip
@@ -202,7 +201,7 @@ TEST(Smooth, GlassRefractsAboutTheShadingNormalOrByTheWrongSideRule) {
       const double r = fresnel_dielectric(1.0, 1.0, 1.5);
       want = 0.5 * (1.0 - r) * (1.0 - r) * (1.0 + r * r);
     }
-    for (int c = 0; c < 3; ++c) EXPECT_NEAR(film.at(1, 1)[c], want, 1e-5 * want) << "gamma " << gamma;
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(seen[c], want, 1e-5 * want) << "gamma " << gamma;
   }
 }
 
