@@ -5,7 +5,6 @@
 #include "surface_optics.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <vector>
 
@@ -174,13 +173,9 @@ class TileView {
   // edge's parameter under parallel light, quadratic from a point), and the
   // unlit part is dropped. Where the terminator curves (a point light) the
   // cut is its chord: the integrand is nearly zero beside it.
-  void cut_at_terminator(const Triangle& tri, const Footprint& fp, ConvexPolygon& part) const {
-    const std::array<Vec3, 3>& vn = scene_.vertex_normals[std::size_t(tri.shading)];
+  void cut_at_terminator(int tri, const Footprint& fp, ConvexPolygon& part) const {
     const double side = fp.front ? -1.0 : 1.0;
-    auto normal = [&](const Vec3& x) {
-      const Vec3 b = tri.barycentric(x);
-      return vn[0] * b[0] + vn[1] * b[1] + vn[2] * b[2];
-    };
+    auto normal = [&](const Vec3& x) { return scene_.interpolated_normal(tri, x); };
     auto travel = [&](const Vec3& x) { return fp.apex.at_infinity ? fp.apex.p : x - fp.apex.p; };
     auto lit = [&](const Vec3& x) { return side * glm::dot(normal(x), travel(x)); };
     const std::size_t n = part.v.size();
@@ -262,7 +257,7 @@ class TileView {
       const std::size_t k_count = f.polygon.v.size();
       for (std::size_t k = 0; k < k_count && !part.empty(); ++k)
         part = clip(part, {eye, f.polygon.v[k], f.polygon.v[(k + 1) % k_count]});
-      if (tri.shading >= 0) cut_at_terminator(tri, fp, part);
+      if (tri.shading >= 0) cut_at_terminator(f.triangle, fp, part);
       if (part.empty() || !project(part, piece_)) continue;
       over_pixels(piece_, [&](DirectPixel& p, const Polygon2& part) {
         p.exact += reflectance * integrate(part, [&](const Point2& c) {

@@ -51,12 +51,17 @@ Spectrum Light::flux() const {
 
 void Scene::finalise() { bvh.build(triangles); }
 
+Vec3 Scene::interpolated_normal(int tri, const Vec3& x) const {
+  const Triangle& t = triangles[tri];
+  const std::array<Vec3, 3>& n = vertex_normals[std::size_t(t.shading)];
+  const Vec3 b = t.barycentric(x);
+  return n[0] * b[0] + n[1] * b[1] + n[2] * b[2];
+}
+
 Vec3 Scene::shading_normal(int tri, const Vec3& x) const {
   const Triangle& t = triangles[tri];
   if (t.shading < 0) return glm::normalize(t.normal());
-  const std::array<Vec3, 3>& n = vertex_normals[std::size_t(t.shading)];
-  const Vec3 b = t.barycentric(x);
-  return glm::normalize(n[0] * b[0] + n[1] * b[1] + n[2] * b[2]);
+  return glm::normalize(interpolated_normal(tri, x));
 }
 
 Spectrum Scene::albedo(int tri, const Vec3& x) const {

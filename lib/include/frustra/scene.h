@@ -115,6 +115,8 @@ struct FRUSTRA_API Scene {
   // its front: its vertex normals interpolated (barycentric, renormalised), or
   // its geometric normal when it is flat.
   Vec3 shading_normal(int tri, const Vec3& x) const;
+  // For a smooth triangle, the same before it is renormalised: linear in x.
+  Vec3 interpolated_normal(int tri, const Vec3& x) const;
   // The albedo of triangle `tri` at its point x: base colour times texture.
   Spectrum albedo(int tri, const Vec3& x) const;
   // The camera whose name or node name is `name`, or the first one; throws
