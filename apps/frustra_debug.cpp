@@ -31,7 +31,7 @@ const char* kind_name(BeamKind k) {
     case BeamKind::Primary: return "primary";
     case BeamKind::Reflected: return "reflected";
     case BeamKind::Refracted: return "refracted";
-    case BeamKind::Escaped: return "escaped";
+    case BeamKind::PastFocus: return "past_focus";
   }
   return "?";
 }

@@ -22,7 +22,8 @@ add_executable(frustra_tests
   debug_test.cpp
   shard_test.cpp
   bvh_test.cpp
-  smooth_test.cpp)
+  smooth_test.cpp
+  smooth_optics_test.cpp)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(tinyobjloader CONFIG REQUIRED)
 # CGAL: the predicates' exact stage is checked against its exact predicate.

@@ -48,10 +48,10 @@ TEST(Optics, VirtualApexOfAPlanarInterface) {
     points.push_back(q);
     dirs.push_back(*refract(glm::normalize(q - src), {0, 1, 0}, 1.0, 1.5));
   }
-  double error;
-  const Vec3 apex = fit_virtual_apex(points, dirs, error);
-  EXPECT_NEAR(apex.y, 1.5, 1e-5);
-  EXPECT_LT(error, 1e-6);
+  const FittedApex fit = fit_virtual_apex(points, dirs);
+  EXPECT_NEAR(fit.apex.p.y, 1.5, 1e-5);
+  EXPECT_FALSE(fit.converging);
+  EXPECT_LT(fit.error, 1e-6);
 }
 
 // A small glass slab (or thin sheet) far under a point light, so every ray
@@ -129,7 +129,7 @@ TEST(RayField, HitsOnAPlane) {
   EXPECT_FALSE(ray_hits(origins, std::vector<Vec3>{{0, -1, 0}, {1, 0, 0}, {0, -1, 0}}, {0, 0, 0}, {0, 1, 0}));
   EXPECT_FALSE(ray_hits(origins, std::vector<Vec3>{{0, -1, 0}, {0, 1, 0}, {0, -1, 0}}, {0, 0, 0}, {0, 1, 0}));
   // The apex's rays.
-  const auto cone = ray_hits(origins, Apex(Vec3(0, 2, 0)), {0, 0, 0}, {0, 1, 0});
+  const auto cone = ray_hits(origins, Apex(Vec3(0, 2, 0)), false, {0, 0, 0}, {0, 1, 0});
   ASSERT_TRUE(cone);
   EXPECT_EQ(cone->v[1], Vec3(2, 0, 0));
 }

@@ -54,6 +54,7 @@ std::uint64_t light_signature(const Footprint& f) {
   mix(f.density);
   mix(double(f.light));
   mix(f.apex.at_infinity ? 1.0 : 0.0);
+  if (f.converging) mix(2.0);
   return h;
 }
 
@@ -283,7 +284,7 @@ void FootprintIndex::pieces_near(int tri, bool front, const Bounds3& box, std::v
 Spectrum footprint_irradiance(const Scene& scene, const Footprint& f, const Vec3& x, const Vec3& unit_normal,
                               const Vec3* shading) {
   const Spectrum medium =
-      f.medium_entry ? transmittance(f.extinction, path_in_medium(f.apex, *f.medium_entry, x)) : Spectrum(1.0);
+      f.medium_entry ? transmittance(f.extinction, path_in_medium(f.apex.light_at(x, f.converging), *f.medium_entry, x)) : Spectrum(1.0);
   // The cosine of the light's arrival to the shading normal, on the lit side.
   auto shaded = [&](const Vec3& travel) { return std::max(0.0, (f.front ? -1.0 : 1.0) * glm::dot(*shading, travel)); };
   if (f.apex.at_infinity)
@@ -291,7 +292,7 @@ Spectrum footprint_irradiance(const Scene& scene, const Footprint& f, const Vec3
   const Vec3 d = x - f.apex.p;
   const double r2 = glm::dot(d, d);
   const double r = std::sqrt(r2);
-  const double cos_theta = (shading ? shaded(d) : std::abs(glm::dot(unit_normal, d))) / r;
+  const double cos_theta = (shading ? shaded(f.converging ? -d : d) : std::abs(glm::dot(unit_normal, d))) / r;
   const double fall = f.axis ? scene.lights[f.light].falloff(d / r, *f.axis) : 1.0;
   return f.intensity * medium * (f.density * fall * cos_theta / r2);
 }

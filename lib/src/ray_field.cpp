@@ -30,9 +30,9 @@ std::optional<ConvexPolygon> ray_hits(const ConvexPolygon& origins, std::span<co
   return hits(origins, [&](std::size_t i) { return dirs[i]; }, point, normal);
 }
 
-std::optional<ConvexPolygon> ray_hits(const ConvexPolygon& origins, const Apex& apex, const Vec3& point,
-                                      const Vec3& normal) {
-  return hits(origins, [&](std::size_t i) { return apex.ray_to(origins.v[i]); }, point, normal);
+std::optional<ConvexPolygon> ray_hits(const ConvexPolygon& origins, const Apex& apex, bool converging,
+                                      const Vec3& point, const Vec3& normal) {
+  return hits(origins, [&](std::size_t i) { return apex.light_at(origins.v[i], converging); }, point, normal);
 }
 
 Vec3 interpolate_ray(const ConvexPolygon& frame, std::span<const Vec3> dirs, const Vec3& x) {

@@ -25,9 +25,10 @@ namespace frustra {
 std::optional<ConvexPolygon> ray_hits(const ConvexPolygon& origins, std::span<const Vec3> dirs, const Vec3& point,
                                       const Vec3& normal);
 
-// The same for the rays of a cone from `apex` through the origins.
-std::optional<ConvexPolygon> ray_hits(const ConvexPolygon& origins, const Apex& apex, const Vec3& point,
-                                      const Vec3& normal);
+// The same for the rays of a cone from `apex` through the origins (towards
+// it, when `converging`: see Beam::converging).
+std::optional<ConvexPolygon> ray_hits(const ConvexPolygon& origins, const Apex& apex, bool converging,
+                                      const Vec3& point, const Vec3& normal);
 
 // The unit direction of the light at x, a point on (or, by rounding, next to)
 // the polygon `frame` whose vertex i carries the ray direction dirs[i]:

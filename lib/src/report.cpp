@@ -19,6 +19,8 @@ std::string report_json(const LightTransport& transport, const TraceOptions& opt
                 {"truncated", s.truncated},
                 {"over_budget", s.over_budget},
                 {"inside_out", s.inside_out},
+                {"converging", s.converging},
+                {"past_focus", s.past_focus},
                 {"fragments", s.fragments},
                 {"max_generation", s.max_generation},
                 {"max_partition_correction", s.max_partition_error},

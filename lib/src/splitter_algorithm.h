@@ -3,10 +3,12 @@
 //
 // A point of triangle B inside the beam is visible unless some triangle A in
 // front of it covers it. For one pair (A, B) the depth order over their overlap
-// is decided from the input triangles by exact side-of-plane tests:
+// is decided from the input triangles by exact side-of-plane tests, where "the
+// light's side" of a plane is the apex's, or for a converging beam (whose light
+// travels towards its apex) the other:
 //   - A and B coplanar: a tie, broken by triangle index (the lower one is seen);
-//   - A wholly on the apex side of B's plane, or B wholly beyond A's plane: A is
-//     in front, so B loses the cone of A;
+//   - A wholly on the light's side of B's plane, or B wholly beyond A's plane: A
+//     is in front, so B loses the cone of A;
 //   - the opposite cases: B is in front, A does not affect it;
 //   - both straddle the other's plane (interpenetrating or cyclic overlaps): B's
 //     piece is split by A's plane, the near half kept and the far half losing A.
@@ -51,24 +53,24 @@ struct Candidate {
   // the beam's near plane. Positively oriented; it hides what lies behind it.
   typename G::Polygon occluder;
   std::vector<typename G::Plane> cone;  // side planes of the occluder's cone, inside positive
-  Sign apex_side;                       // side of the triangle's plane the apex is on
+  Sign light_side;                      // side of the triangle's plane the light comes from
   typename G::Polygon clipped;          // the occluder clipped to the beam
   bool cut_by_near = false;             // part of the triangle lies behind the near plane
 
-  // The triangle's plane, oriented so that the apex side is positive.
-  typename G::Plane plane_towards_apex() const {
+  // The triangle's plane, oriented so that the light's side is positive.
+  typename G::Plane plane_towards_light() const {
     const typename G::Plane plane = G::plane(G::apex(Apex(tri->v[0])), v[1], v[2]);
-    return apex_side == Sign::Negative ? G::flipped(plane) : plane;
+    return light_side == Sign::Negative ? G::flipped(plane) : plane;
   }
 };
 
-// How the vertices of `t` lie relative to `c`'s plane, apex side positive.
+// How the vertices of `t` lie relative to `c`'s plane, the light's side positive.
 struct SideCount {
   bool pos = false, neg = false;
 };
 template <class G>
 SideCount sides_of(const Candidate<G>& c, const Candidate<G>& t) {
-  const typename G::Plane plane = c.plane_towards_apex();
+  const typename G::Plane plane = c.plane_towards_light();
   SideCount s;
   for (const auto& p : t.v) {
     const Sign x = G::side(plane, p);
@@ -167,7 +169,7 @@ Order depth_order(const Candidate<G>& a, const Candidate<G>& b) {
 // is the better, or the points cannot be found (b touches a's plane at a point).
 template <class G>
 std::optional<typename G::Plane> mutual_cut(const Candidate<G>& b, const Candidate<G>& a, const typename G::Apex& apex) {
-  const typename G::Plane towards = a.plane_towards_apex();
+  const typename G::Plane towards = a.plane_towards_light();
   std::array<Sign, 3> side;
   for (int i = 0; i < 3; ++i) side[i] = G::side(towards, b.v[i]);
   std::vector<typename G::Point> line;
@@ -240,7 +242,7 @@ Parts<G> split(std::span<const Triangle> triangles, std::span<const int> candida
     const Sign s = G::orient(apex, v[0], v[1], v[2]);
     if (s == Sign::Zero) continue;
     // orient3d(v0, v1, v2, apex) is an odd permutation of s.
-    Candidate<G> c{index, &t, v, {}, {}, -s, {}, false};
+    Candidate<G> c{index, &t, v, {}, {}, beam.converging ? s : -s, {}, false};
     c.occluder.v.assign(v.begin(), v.end());
     if (s == Sign::Negative) std::swap(c.occluder.v[1], c.occluder.v[2]);  // positively oriented
     if (near) {
@@ -307,7 +309,7 @@ Parts<G> split(std::span<const Triangle> triangles, std::span<const int> candida
           continue;
         }
         // The near half is in front of a, the far half loses a's cone.
-        split_polygon<G>(piece, cut ? *cut : a.plane_towards_apex(), &near_half, &far_half);
+        split_polygon<G>(piece, cut ? *cut : a.plane_towards_light(), &near_half, &far_half);
         normalise_polygon<G>(near_half, apex);
         normalise_polygon<G>(far_half, apex);
         if (!near_half.empty()) next.push_back(near_half);
@@ -315,7 +317,7 @@ Parts<G> split(std::span<const Triangle> triangles, std::span<const int> candida
       }
       pieces.swap(next);
     }
-    const bool front = b.apex_side == Sign::Positive;
+    const bool front = b.light_side == Sign::Positive;
     const bool whole = !hidden_in_part && !b.cut_by_near;
     for (Polygon& piece : pieces) result.fragments.push_back({b.index, std::move(piece), front, whole});
   }

@@ -66,10 +66,10 @@ int medium_beyond(int current, int material, const Material& mat, bool front) {
   return front ? material : -1;
 }
 
-double path_in_medium(const Apex& apex, const PointPlane& entry, const Vec3& x) {
+double path_in_medium(const Vec3& travel, const PointPlane& entry, const Vec3& x) {
   const Vec3 o = entry.a.p;
   const Vec3 n = glm::cross(entry.b - o, entry.c - o);
-  const Vec3 d = apex.ray_to(x);
+  const Vec3& d = travel;
   // The ray meets the entry plane at x - s d.
   const double s = glm::dot(n, x - o) / glm::dot(n, d);
   return std::isfinite(s) ? std::max(0.0, s) * glm::length(d) : 0.0;
@@ -108,7 +108,25 @@ std::optional<Vec3> refract(const Vec3& d, const Vec3& n, double n1, double n2) 
   return glm::normalize(d * eta + n * (eta * cos_i - cos_t));
 }
 
-Vec3 fit_virtual_apex(const std::vector<Vec3>& points, const std::vector<Vec3>& dirs, double& error) {
+namespace {
+
+// The angle between unit vectors u and d as the fits measure it: from the
+// sine, so that small angles keep their digits, plus pi when they oppose.
+double angle_between(const Vec3& u, const Vec3& d) {
+  return std::asin(std::min(1.0, glm::length(glm::cross(u, d)))) + (glm::dot(u, d) < 0.0 ? kPi : 0.0);
+}
+
+}  // namespace
+
+FittedApex fit_parallel(const std::vector<Vec3>& points, const std::vector<Vec3>& dirs) {
+  Vec3 mean(0.0);
+  for (const Vec3& d : dirs) mean += d;
+  FittedApex fit{Apex::infinite(glm::normalize(mean))};
+  for (std::size_t i = 0; i < points.size(); ++i) fit.error = std::max(fit.error, angle_between(fit.apex.p, dirs[i]));
+  return fit;
+}
+
+FittedApex fit_virtual_apex(const std::vector<Vec3>& points, const std::vector<Vec3>& dirs) {
   // Minimise sum |(I - t t^T)(p - q)|^2: (sum (I - t t^T)) p = sum (I - t t^T) q.
   glm::dmat3 a(0.0);
   Vec3 b(0.0);
@@ -119,13 +137,18 @@ Vec3 fit_virtual_apex(const std::vector<Vec3>& points, const std::vector<Vec3>& 
     b += proj * points[i];
   }
   const Vec3 p = glm::inverse(a) * b;
-  error = 0.0;
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const Vec3 u = glm::normalize(points[i] - p);
-    error = std::max(error, std::asin(std::min(1.0, glm::length(glm::cross(u, dirs[i])))) +
-                                (glm::dot(u, dirs[i]) < 0.0 ? kPi : 0.0));
+  FittedApex fit{Apex(p)};
+  if (!std::isfinite(p.x + p.y + p.z)) {
+    fit.error = kPi;
+    return fit;
   }
-  return p;
+  // The rays run towards the apex when they do so on the whole.
+  double towards = 0.0;
+  for (std::size_t i = 0; i < points.size(); ++i) towards += glm::dot(glm::normalize(p - points[i]), dirs[i]);
+  fit.converging = towards > 0.0;
+  for (std::size_t i = 0; i < points.size(); ++i)
+    fit.error = std::max(fit.error, angle_between(glm::normalize(fit.converging ? p - points[i] : points[i] - p), dirs[i]));
+  return fit;
 }
 
 }  // namespace frustra

@@ -84,8 +84,9 @@ Interface interface_at(const Material& material, const Vec3& geometric, const Ve
 int medium_beyond(int current, int material, const Material& mat, bool front);
 
 // Length of the path inside a medium, from the plane `entry` (where a beam
-// from `apex` entered it) to the point x, along the beam's ray through x.
-double path_in_medium(const Apex& apex, const PointPlane& entry, const Vec3& x);
+// entered it) to the point x, along the beam's ray through x, whose light
+// travels along `travel` (any length).
+double path_in_medium(const Vec3& travel, const PointPlane& entry, const Vec3& x);
 
 // Beer-Lambert: the fraction of light left after `length` in a medium with
 // extinction coefficients `extinction` (1/m per channel).
@@ -108,9 +109,22 @@ Vec3 reflect(const Vec3& d, const Vec3& n);
 // angle.
 std::optional<Vec3> refract(const Vec3& d, const Vec3& n, double n1, double n2);
 
-// The point nearest, in least squares, to the lines through points[i] along
-// unit dirs[i]; the virtual apex of a refracted beam. `error` is the largest
-// angle (radians) between dirs[i] and the ray from the apex to points[i].
-Vec3 fit_virtual_apex(const std::vector<Vec3>& points, const std::vector<Vec3>& dirs, double& error);
+// An apex fitted to light leaving points[i] along unit dirs[i]. `error` is the
+// largest angle (radians) between dirs[i] and the cone's ray at points[i] (pi
+// and more where a ray runs the other way).
+struct FittedApex {
+  Apex apex;
+  bool converging = false;  // the rays travel towards it (see Beam::converging)
+  double error = 0.0;
+};
+// The point nearest, in least squares, to their lines. The rays leave it (a
+// virtual apex behind the surface, as flat glass gives) or travel towards it
+// (a real focus: a smooth lens or concave mirror), as they do on the whole.
+// Not finite, with the error pi, when the lines are parallel.
+FittedApex fit_virtual_apex(const std::vector<Vec3>& points, const std::vector<Vec3>& dirs);
+// An apex at infinity along their mean direction: the better fit where the
+// rays are so nearly parallel that their lines' nearest point is rounding
+// noise.
+FittedApex fit_parallel(const std::vector<Vec3>& points, const std::vector<Vec3>& dirs);
 
 }  // namespace frustra

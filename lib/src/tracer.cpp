@@ -196,6 +196,7 @@ struct SplitSink {
   void truncate(const Spectrum& f) { out.ledger.truncated += f, ++out.stats.truncated, ended += sum(f); }
   void spawned(const Beam& child) {
     ++(child.kind == BeamKind::Reflected ? out.stats.reflected : out.stats.refracted);
+    if (child.converging) ++out.stats.converging;
     out.stats.max_generation = std::max(out.stats.max_generation, child.generation);
   }
 };
@@ -218,8 +219,10 @@ struct FragmentHit {
   // its true ray where it has them, else the apex's.
   Vec3 incoming(const Vec3& q) const {
     if (at.frame && !beam.rays.empty()) return interpolate_ray(*at.frame, beam.rays, q);
-    return beam.apex.at_infinity ? beam.apex.p : glm::normalize(q - beam.apex.p);
+    return glm::normalize(beam.travel(q));
   }
+  // A smooth triangle's specular interactions use its shading normals.
+  bool smooth() const { return tri.shading >= 0; }
 };
 
 // A child's true ray at one of its corners, or nothing when it has none.
@@ -275,7 +278,7 @@ class LightPass {
     count_split(split, out.stats);
     const PartFluxes parts = measure_parts(beam, split);
     const double scale = partition_scale(beam, parts, sink);
-    book_escaped(parts, scale, sink);
+    book_escaped(beam, split, parts, scale, sink);
     book_fragments(beam, split, parts, scale, sink);
     store_footprints(beam, sink);
     name_children(beam, sink.children);
@@ -388,8 +391,44 @@ class LightPass {
     return scale;
   }
 
-  static void book_escaped(const PartFluxes& parts, double scale, SplitSink& sink) {
-    for (const Spectrum& f : parts.escaped) sink.escape(f * scale);
+  // What meets nothing escapes; a converging beam's light goes on past its focus.
+  void book_escaped(const Beam& beam, const SplitResult& split, const PartFluxes& parts, double scale,
+                    SplitSink& sink) const {
+    for (std::size_t i = 0; i < parts.escaped.size(); ++i) {
+      const Spectrum flux = parts.escaped[i] * scale;
+      if (beam.converging) go_past_focus(beam, split.escaped[i], flux, sink);
+      else sink.escape(flux);
+    }
+  }
+
+  // The light of a converging beam that meets nothing on the way to its apex
+  // crosses there and goes on as a beam diverging from it, through the image of
+  // the escaped piece in the apex (reversed: the image winds the other way).
+  // It has no near plane: past the focus, anything in its cone can be hit,
+  // the surface that focused it too. Not a new generation: no surface met it.
+  void go_past_focus(const Beam& beam, const ConvexPolygon& piece, const Spectrum& flux, SplitSink& sink) const {
+    const Vec3& focus = beam.apex.p;
+    ConvexPolygon section;
+    for (auto p = piece.v.rbegin(); p != piece.v.rend(); ++p) section.v.push_back(2.0 * focus - *p);
+    clean_section(section, beam.apex);
+    if (section.empty()) return sink.cull(flux);
+    Beam child = beam;
+    child.kind = BeamKind::PastFocus;
+    child.converging = false;
+    child.near.reset();
+    child.corners = std::move(section.v);
+    child.rays.clear();
+    if (!beam.rays.empty()) {
+      const ConvexPolygon frame = beam.base();
+      for (const Vec3& q : child.corners) child.rays.push_back(interpolate_ray(frame, beam.rays, 2.0 * focus - q));
+    }
+    if (beam.axis) child.axis = -*beam.axis;  // w from the apex now runs with the light
+    const double m = measure(child, child.base()), whole = measure(beam, beam.base());
+    if (!(m > 0.0) || !(whole > 0.0)) return sink.cull(flux);
+    child.intensity = flux / m;
+    child.share = beam.share * m / whole;
+    ++sink.out.stats.past_focus;
+    sink.children.push_back(std::move(child));
   }
 
   // Each fragment by the surface it lands on (book_fragment), through the
@@ -397,7 +436,7 @@ class LightPass {
   void book_fragments(const Beam& beam, SplitResult& split, const PartFluxes& parts, double scale,
                       SplitSink& sink) {
     const bool in_medium =
-        beam.medium >= 0 && beam.near && scene_.materials[beam.medium].attenuates();
+        beam.medium >= 0 && beam.start && scene_.materials[beam.medium].attenuates();
     for (std::size_t i = 0; i < split.fragments.size(); ++i) {
       Fragment& frag = split.fragments[i];
       if (frag.polygon.empty()) continue;  // recut to nothing (see land)
@@ -468,7 +507,7 @@ class LightPass {
     const Triangle& tri = scene_.triangles[frag.triangle];
     const Vec3 n = tri.normal();
     const ConvexPolygon section = beam.base();
-    std::optional<ConvexPolygon> cone = ray_hits(section, beam.apex, tri.v[0], n);
+    std::optional<ConvexPolygon> cone = ray_hits(section, beam.apex, beam.converging, tri.v[0], n);
     std::optional<ConvexPolygon> truth = ray_hits(section, beam.rays, tri.v[0], n);
     if (!cone) return at;
     at.frame = std::move(cone);
@@ -513,7 +552,7 @@ class LightPass {
         return;
       case SurfaceResponse::Mirror:
         sink.absorb(flux * (Spectrum(1.0) - mat.base_color));
-        reflect(hit, piece, mat.base_color, flux, whole, sink);
+        reflect(hit, piece, mat.base_color, flux, whole, 0, sink);
         return;
       case SurfaceResponse::Dielectric:
         split_by_glass(hit, piece, whole, sink);
@@ -538,9 +577,10 @@ class LightPass {
       f.density = hit.at.density;
       f.intensity = beam.intensity;
       f.axis = beam.axis;
+      f.converging = beam.converging;
       d.section = hit.at.recut ? *hit.at.frame : beam.base();
-      if (beam.medium >= 0 && scene_.materials[beam.medium].attenuates()) {
-        d.medium_entry = beam.near;
+      if (beam.medium >= 0 && beam.start && scene_.materials[beam.medium].attenuates()) {
+        d.medium_entry = beam.start;
         f.extinction = scene_.materials[beam.medium].extinction();
       }
     }
@@ -607,7 +647,7 @@ class LightPass {
                          std::vector<std::pair<ConvexPolygon, Spectrum>>& out) const {
     Spectrum lo(1.0), hi(0.0);
     for (const Vec3& p : poly.v) {
-      const Spectrum t = transmittance(extinction, path_in_medium(beam.apex, *beam.near, p));
+      const Spectrum t = transmittance(extinction, path_in_medium(beam.travel(p), *beam.start, p));
       lo = glm::min(lo, t);
       hi = glm::max(hi, t);
     }
@@ -616,7 +656,7 @@ class LightPass {
       for (const ConvexPolygon& sub : subdivide(poly)) attenuated_pieces(beam, extinction, sub, depth + 1, out);
       return;
     }
-    out.emplace_back(poly, transmittance(extinction, path_in_medium(beam.apex, *beam.near, poly.centroid())));
+    out.emplace_back(poly, transmittance(extinction, path_in_medium(beam.travel(poly.centroid()), *beam.start, poly.centroid())));
   }
 
   // A glass piece (a fragment, or part of one cut for accuracy, `depth` times):
@@ -626,24 +666,27 @@ class LightPass {
   // the Fresnel factor over it exceeds the tolerance; the child keeps the true
   // refracted ray at each corner (ray_field.h). Parallel rays (an apex at
   // infinity) stay parallel through a flat interface, with one Fresnel factor:
-  // exact, with nothing to fit. `uncut` is the measure of the uncut fragment.
+  // exact, with nothing to fit. On a smooth triangle each corner's ray
+  // refracts at its own shading normal (glass_at), and may focus to a real
+  // point: a converging child. `uncut` is the measure of the uncut fragment.
   void refract(const FragmentHit& hit, const ConvexPolygon& piece, int depth, double uncut, SplitSink& sink) {
     const Beam& beam = hit.beam;
     const double m = measure(beam, piece);
     const Spectrum flux = beam.intensity * (m * hit.scale);
     const double whole = uncut > 0.0 ? m / uncut : 1.0;
-    const Interface glass(hit.material, hit.tri.normal(), hit.front, band_ior(hit.material, options_.bands, beam.band));
-    if (beam.apex.at_infinity) {
+    if (beam.apex.at_infinity && !hit.smooth()) {
+      const Interface glass = glass_at(hit, piece.v[0], beam.apex.p);
       const std::optional<Vec3> t = glass.transmitted(beam.apex.p);
-      if (!t) return reflect(hit, piece, Spectrum(1.0), flux, whole, sink);
-      return fresnel_split(hit, piece, glass.reflectance(beam.apex.p), Apex::infinite(glm::normalize(*t)), flux,
-                           whole, {}, sink);
+      if (!t) return reflect(hit, piece, Spectrum(1.0), flux, whole, depth, sink);
+      return fresnel_split(hit, piece, glass.reflectance(beam.apex.p), Apex::infinite(glm::normalize(*t)), false,
+                           flux, whole, {}, sink);
     }
     std::vector<Vec3> dirs;
     double r_min = 1.0, r_max = 0.0;
     bool any_tir = false, all_tir = true;
     for (const Vec3& q : piece.v) {
       const Vec3 d = hit.incoming(q);
+      const Interface glass = glass_at(hit, q, d);
       const double r = glass.reflectance(d);
       r_min = std::min(r_min, r);
       r_max = std::max(r_max, r);
@@ -658,48 +701,90 @@ class LightPass {
     };
     if (any_tir && !all_tir && may_subdivide) return split_on();
     const Vec3 c = piece.centroid();
-    const double r = glass.reflectance(hit.incoming(c));
-    if (all_tir || (any_tir && r >= 1.0)) return reflect(hit, piece, Spectrum(1.0), flux, whole, sink);
-    double error = 0.0;
-    Vec3 apex = beam.apex.p;
-    if (!glass.thin() && dirs.size() == piece.v.size()) {
-      apex = fit_virtual_apex(piece.v, dirs, error);
-      if (!std::isfinite(apex.x + apex.y + apex.z)) error = kPi;
-    }
-    if ((error > options_.tolerance || r_max - r_min > options_.tolerance) && may_subdivide) return split_on();
-    if (!std::isfinite(apex.x + apex.y + apex.z) || any_tir) {
-      // At the subdivision cap with a fit that failed: the centroid's refracted
-      // ray, traced back as far as the parent's apex lies.
-      const Vec3 d = hit.incoming(c);
-      const std::optional<Vec3> t = glass.transmitted(d);
-      apex = c - (t ? *t : d) * glm::length(c - beam.apex.p);
+    const Vec3 dc = hit.incoming(c);
+    const Interface glass = glass_at(hit, c, dc);
+    const double r = glass.reflectance(dc);
+    if (all_tir || (any_tir && r >= 1.0)) return reflect(hit, piece, Spectrum(1.0), flux, whole, depth, sink);
+    // A thin sheet passes the light straight on: the parent's apex, and sense.
+    FittedApex fit{beam.apex, beam.converging, 0.0};
+    if (!glass.thin() && dirs.size() == piece.v.size()) fit = fit_rays(hit, piece.v, dirs);
+    if ((fit.error > options_.tolerance || r_max - r_min > options_.tolerance) && may_subdivide) return split_on();
+    if (!std::isfinite(fit.apex.p.x + fit.apex.p.y + fit.apex.p.z) || any_tir) {
+      const std::optional<Vec3> t = glass.transmitted(dc);
+      fit = {fallback_apex(beam, c, t ? *t : dc), false, 0.0};
     }
     // A fitted apex, or one a thin sheet passes on from a parent with true
     // rays: the child carries them on.
     RayAt ray_at;
     if (!glass.thin() || !beam.rays.empty())
-      ray_at = [&](const Vec3& q) { return glass.transmitted(hit.incoming(q)); };
-    fresnel_split(hit, piece, r, apex, flux, whole, ray_at, sink);
+      ray_at = [&](const Vec3& q) {
+        const Vec3 d = hit.incoming(q);
+        return glass_at(hit, q, d).transmitted(d);
+      };
+    fresnel_split(hit, piece, r, fit.apex, fit.converging, flux, whole, ray_at, sink);
+  }
+
+  // The apex fitted to a child's true rays `dirs` at the corners `points` of
+  // its section: their lines' nearest point, or on a smooth triangle (whose
+  // rays may be all but parallel: a flat patch of a smooth mesh, the wrong-side
+  // rule's geometric normal) their mean direction where that fits them better.
+  static FittedApex fit_rays(const FragmentHit& hit, const std::vector<Vec3>& points, const std::vector<Vec3>& dirs) {
+    const FittedApex fit = fit_virtual_apex(points, dirs);
+    if (!hit.smooth()) return fit;
+    const FittedApex parallel = fit_parallel(points, dirs);
+    return parallel.error < fit.error ? parallel : fit;
+  }
+
+  // The apex of a refracted child whose fit failed (its rays parallel, or some
+  // of them totally reflected) at the subdivision cap: on the centroid's ray
+  // `dir` traced back as far as the parent's apex lies; parallel light stays
+  // parallel.
+  static Apex fallback_apex(const Beam& parent, const Vec3& centroid, const Vec3& dir) {
+    if (parent.apex.at_infinity) return Apex::infinite(glm::normalize(dir));
+    return Apex(centroid - dir * glm::length(centroid - parent.apex.p));
+  }
+
+  // The interface a glass fragment presents at its point q to light along
+  // unit d: the triangle's, or on a smooth one its shading normal's at q (by
+  // the wrong-side rule, surface_optics.h).
+  Interface glass_at(const FragmentHit& hit, const Vec3& q, const Vec3& d) const {
+    const double ior = band_ior(hit.material, options_.bands, hit.beam.band);
+    if (!hit.smooth()) return Interface(hit.material, hit.tri.normal(), hit.front, ior);
+    return interface_at(hit.material, glm::normalize(hit.tri.normal()), scene_.shading_normal(hit.triangle, q),
+                        hit.front, ior, d);
+  }
+
+  // Where light along unit d reflects to at q, a point of a smooth triangle:
+  // about the normal its glass interface or its mirror presents there.
+  Vec3 smooth_reflection(const FragmentHit& hit, const Vec3& q, const Vec3& d) const {
+    if (hit.material.kind == MaterialKind::Glass) return frustra::reflect(d, glass_at(hit, q, d).facing());
+    const Vec3 n = mirror_normal(d, glm::normalize(hit.tri.normal()), scene_.shading_normal(hit.triangle, q), hit.front);
+    return frustra::reflect(d, n);
   }
 
   // Reflects r of a glass piece's flux and sends the rest on as a refracted
-  // child from `apex` (`ray_at` gives its true rays, if it has any).
-  void fresnel_split(const FragmentHit& hit, const ConvexPolygon& piece, double r, const Apex& apex,
+  // child from `apex` (`ray_at` gives its true rays, if it has any). The
+  // piece is cut for its refraction (see refract); its reflection, which
+  // carries the lesser part, is not cut again.
+  void fresnel_split(const FragmentHit& hit, const ConvexPolygon& piece, double r, const Apex& apex, bool converging,
                      const Spectrum& flux, double whole, const RayAt& ray_at, SplitSink& sink) {
-    reflect(hit, piece, Spectrum(r), flux, whole, sink);
+    reflect(hit, piece, Spectrum(r), flux, whole, options_.max_fragment_subdivision, sink);
     const Spectrum kept = flux * (1.0 - r);
     if (!admit(hit.beam, kept, whole, sink)) return;
     // Uniform over the child by construction: its flux over its measure.
-    spawn(hit, BeamKind::Refracted, apex, piece, std::nullopt, kept, whole, ray_at, sink);
+    spawn(hit, BeamKind::Refracted, apex, converging, piece, std::nullopt, kept, whole, ray_at, sink);
   }
 
-  // Sends `factor` of a piece's flux on as the mirror reflection of the beam
-  // in the plane of its triangle, or books it as ended.
+  // Sends `factor` of a piece's flux on as the reflection of the beam in the
+  // surface of its triangle, or books it as ended. A flat surface reflects the
+  // beam exactly, as the mirror image of its apex; a smooth one each ray about
+  // its own normal (smooth_reflection), the child's apex fitted to them.
   void reflect(const FragmentHit& hit, const ConvexPolygon& piece, const Spectrum& factor, const Spectrum& flux,
-               double whole, SplitSink& sink) const {
+               double whole, int depth, SplitSink& sink) const {
     const Beam& beam = hit.beam;
     const Spectrum kept = flux * factor;
     if (!admit(beam, kept, whole, sink)) return;
+    if (hit.smooth()) return reflect_smooth(hit, piece, kept, whole, depth, sink);
     const Vec3 n = hit.tri.normal();
     std::optional<Vec3> axis;
     if (beam.axis) axis = frustra::reflect(*beam.axis, n);
@@ -710,7 +795,30 @@ class LightPass {
     RayAt ray_at;
     if (!beam.rays.empty())
       ray_at = [&](const Vec3& q) -> std::optional<Vec3> { return frustra::reflect(hit.incoming(q), n); };
-    spawn(hit, BeamKind::Reflected, image, piece, axis, kept, whole, ray_at, sink);
+    spawn(hit, BeamKind::Reflected, image, beam.converging, piece, axis, kept, whole, ray_at, sink);
+  }
+
+  // The reflection of a piece of a smooth triangle, carrying `kept`: its apex
+  // fitted to the reflected rays at the piece's corners, the piece subdivided
+  // (up to max_fragment_subdivision times in all) while the fit misses them by
+  // more than the tolerance. Uniform over the child, as a refracted one is.
+  void reflect_smooth(const FragmentHit& hit, const ConvexPolygon& piece, const Spectrum& kept, double whole,
+                      int depth, SplitSink& sink) const {
+    const Beam& beam = hit.beam;
+    auto ray = [&](const Vec3& q) { return smooth_reflection(hit, q, hit.incoming(q)); };
+    std::vector<Vec3> dirs;
+    for (const Vec3& q : piece.v) dirs.push_back(ray(q));
+    const FittedApex fit = fit_rays(hit, piece.v, dirs);
+    if (fit.error > options_.tolerance && depth < options_.max_fragment_subdivision) {
+      const double m = measure(beam, piece);
+      for (const ConvexPolygon& sub : subdivide(piece)) {
+        const double part = m > 0.0 ? measure(beam, sub) / m : 0.0;
+        reflect_smooth(hit, sub, kept * part, whole * part, depth + 1, sink);
+      }
+      return;
+    }
+    const RayAt ray_at = [&](const Vec3& q) -> std::optional<Vec3> { return ray(q); };
+    spawn(hit, BeamKind::Reflected, fit.apex, fit.converging, piece, std::nullopt, kept, whole, ray_at, sink);
   }
 
   // Whether a child carrying `kept` may be traced; if not it ends here, booked
@@ -736,34 +844,45 @@ class LightPass {
     return true;
   }
 
-  // A child beam from `apex` through `section` (positively oriented from the
-  // parent's apex), beyond the plane of the fragment's triangle: on the
-  // parent's side of it when reflected, on the far side when transmitted,
-  // carrying the flux `kept`, which is the fraction `whole` of what its uncut
-  // fragment would send on (see admit). A section degenerate as seen from the
-  // new apex spawns nothing: what it would carry is booked as culled.
-  void spawn(const FragmentHit& hit, BeamKind kind, const Apex& apex, ConvexPolygon section,
+  // A child beam from `apex` (towards it when `converging`) through `section`
+  // (positively oriented from the parent's apex), beyond the plane of the
+  // fragment's triangle: on the parent's side of it when reflected, on the far
+  // side when transmitted, carrying the flux `kept`, which is the fraction
+  // `whole` of what its uncut fragment would send on (see admit). A section
+  // degenerate as seen from the new apex spawns nothing: what it would carry is
+  // booked as culled.
+  void spawn(const FragmentHit& hit, BeamKind kind, const Apex& apex, bool converging, ConvexPolygon section,
              const std::optional<Vec3>& axis, const Spectrum& kept, double whole, const RayAt& ray_at,
              SplitSink& sink) const {
-    std::optional<Beam> child =
-        make_child(hit, kind, apex, std::move(section), axis, kept, whole, ray_at, sink.out.stats.inside_out);
+    std::optional<Beam> child = make_child(hit, kind, apex, converging, std::move(section), axis, kept, whole, ray_at,
+                                           sink.out.stats.inside_out);
     if (!child) return sink.cull(kept);
     sink.spawned(*child);
     sink.children.push_back(std::move(*child));
   }
 
-  // The child beam, or nothing when its section is degenerate, or its apex
-  // not behind the surface it leaves (counted in `inside_out`).
-  std::optional<Beam> make_child(const FragmentHit& hit, BeamKind kind, const Apex& apex, ConvexPolygon section,
-                                 const std::optional<Vec3>& axis, const Spectrum& kept, double whole,
-                                 const RayAt& ray_at, std::uint64_t& inside_out) const {
+  // The child beam, or nothing when its section is degenerate, or its apex on
+  // the wrong side of the surface it leaves (counted in `inside_out`).
+  std::optional<Beam> make_child(const FragmentHit& hit, BeamKind kind, const Apex& apex, bool converging,
+                                 ConvexPolygon section, const std::optional<Vec3>& axis, const Spectrum& kept,
+                                 double whole, const RayAt& ray_at, std::uint64_t& inside_out) const {
     const Beam& parent = hit.beam;
-    // Seen from a mirror image the section's orientation reverses.
-    if (kind == BeamKind::Reflected) std::reverse(section.v.begin(), section.v.end());
+    const PointPlane surface{hit.tri.v[0], hit.tri.v[1], hit.tri.v[2]};
+    const bool toward_front = (kind == BeamKind::Reflected) == hit.front;
+    const PointPlane near = toward_front ? surface : surface.flipped();
+    // The near plane's positive side is where the child travels. A diverging
+    // parent's apex lies there when the child is reflected, behind when it is
+    // transmitted (a converging one's the other way); the child's apex lies
+    // behind it, or in front when converging (checked below). Seen from an
+    // apex on the other side of the section's plane (a mirror image, a real
+    // focus) the section winds the other way.
+    const bool parent_in_front = (kind == BeamKind::Reflected) != parent.converging;
+    if (parent_in_front != converging) std::reverse(section.v.begin(), section.v.end());
     clean_section(section, apex);
     if (section.empty()) return std::nullopt;
     Beam child;
     child.apex = apex;
+    child.converging = converging;
     child.corners = std::move(section.v);
     if (ray_at) {
       for (const Vec3& q : child.corners) {
@@ -775,13 +894,13 @@ class LightPass {
         child.rays.push_back(glm::normalize(*r));
       }
     }
-    const PointPlane near{hit.tri.v[0], hit.tri.v[1], hit.tri.v[2]};
-    const bool toward_front = (kind == BeamKind::Reflected) == hit.front;
-    child.near = toward_front ? near : near.flipped();
-    // The apex must lie behind the surface the beam leaves; one that does not
-    // (a light in the plane of a mirror, a fit gone wrong) would turn the cone
-    // inside out.
-    if (child.near->side(apex) != Sign::Negative) {
+    child.near = near;
+    child.start = near;
+    // A diverging beam's apex must lie behind the surface it leaves, a
+    // converging one's in front; any other (a light in the plane of a mirror,
+    // a fit gone wrong) would turn the cone inside out.
+    const Sign apex_side = near.side(apex);
+    if (apex_side == Sign::Zero || (apex_side == Sign::Positive) != converging) {
       ++inside_out;
       return std::nullopt;
     }
@@ -826,6 +945,8 @@ TraceStats& TraceStats::operator+=(const TraceStats& o) {
   truncated += o.truncated;
   over_budget += o.over_budget;
   inside_out += o.inside_out;
+  converging += o.converging;
+  past_focus += o.past_focus;
   max_generation = std::max(max_generation, o.max_generation);
   max_partition_error = std::max(max_partition_error, o.max_partition_error);
   predicate_calls += o.predicate_calls;

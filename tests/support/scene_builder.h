@@ -3,7 +3,12 @@
 
 #include "frustra/scene.h"
 
+#include <array>
+#include <cmath>
+#include <map>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace frustra::testing {
 
@@ -56,6 +61,53 @@ inline void add_directional_light(Scene& s, Vec3 direction, Spectrum irradiance)
 inline void add_outward(Scene& s, Vec3 a, Vec3 b, Vec3 c, Vec3 inside, int material) {
   if (glm::dot(glm::cross(b - a, c - a), a - inside) < 0.0) std::swap(b, c);
   s.triangles.push_back({{a, b, c}, material});
+}
+
+// An icosphere: the icosahedron's faces subdivided `subdivisions` times (20
+// 4^k triangles), its vertices on the sphere, wound outwards. Shared edges
+// share their vertices bit for bit. With `smooth`, each vertex carries the
+// sphere's normal there: the tessellation of the true sphere a smooth export
+// stands for.
+inline void add_sphere(Scene& s, Vec3 centre, double radius, int subdivisions, int material, bool smooth) {
+  const double t = (1.0 + std::sqrt(5.0)) / 2.0;
+  std::vector<Vec3> v{{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
+                      {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+  for (Vec3& p : v) p = glm::normalize(p);
+  std::vector<std::array<int, 3>> faces{{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
+                                        {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                                        {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
+                                        {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+  for (int k = 0; k < subdivisions; ++k) {
+    std::map<std::pair<int, int>, int> middle;
+    auto mid = [&](int a, int b) {
+      const std::pair<int, int> key{std::min(a, b), std::max(a, b)};
+      const auto it = middle.find(key);
+      if (it != middle.end()) return it->second;
+      v.push_back(glm::normalize(v[std::size_t(a)] + v[std::size_t(b)]));
+      return middle[key] = int(v.size()) - 1;
+    };
+    std::vector<std::array<int, 3>> next;
+    for (const auto& f : faces) {
+      const int ab = mid(f[0], f[1]), bc = mid(f[1], f[2]), ca = mid(f[2], f[0]);
+      next.push_back({f[0], ab, ca});
+      next.push_back({f[1], bc, ab});
+      next.push_back({f[2], ca, bc});
+      next.push_back({ab, bc, ca});
+    }
+    faces = std::move(next);
+  }
+  for (const auto& f : faces) {
+    Triangle tri{{centre + v[std::size_t(f[0])] * radius, centre + v[std::size_t(f[1])] * radius,
+                  centre + v[std::size_t(f[2])] * radius},
+                 material};
+    if (glm::dot(tri.normal(), tri.v[0] - centre) < 0.0) std::swap(tri.v[1], tri.v[2]);
+    if (smooth) {
+      tri.shading = int(s.vertex_normals.size());
+      s.vertex_normals.push_back({glm::normalize(tri.v[0] - centre), glm::normalize(tri.v[1] - centre),
+                                  glm::normalize(tri.v[2] - centre)});
+    }
+    s.triangles.push_back(tri);
+  }
 }
 
 // A camera at `eye` looking at `target` with +Y up.

@@ -30,6 +30,9 @@ struct FRUSTRA_API Apex {
 
   // Direction of the ray from the apex through x (not normalised).
   Vec3 ray_to(const Vec3& x) const { return at_infinity ? p : x - p; }
+  // The direction light travels at x in a beam from this apex, or, when
+  // `converging`, towards it (see Beam::converging); not normalised.
+  Vec3 light_at(const Vec3& x, bool converging) const { return converging ? p - x : ray_to(x); }
   bool operator==(const Apex&) const = default;
 };
 

@@ -18,7 +18,9 @@
 
 namespace frustra {
 
-enum class BeamKind { Primary, Reflected, Refracted, Escaped };
+// How a beam came to be: from a light, off a surface, or as the light of a
+// converging beam going on past its focus (see Beam::converging).
+enum class BeamKind { Primary, Reflected, Refracted, PastFocus };
 
 struct FRUSTRA_API Beam {
   Apex apex;
@@ -36,6 +38,17 @@ struct FRUSTRA_API Beam {
   // travels into its positive side: only geometry strictly beyond it can be hit.
   // None for primary beams, whose apex is the light itself.
   std::optional<PointPlane> near;
+  // The surface the beam's light last left: its near plane, or for a beam
+  // past a focus (which has none) its parent's. Attenuation in a medium is
+  // measured along the rays from there.
+  std::optional<PointPlane> start;
+  // Whether the light travels towards the apex rather than away from it: a
+  // smooth lens or concave mirror focuses light to a real point in front of
+  // the surface. The beam is then the part of the cone between its near plane
+  // and its apex (the same side planes; the near plane's positive side holds
+  // the apex), and what reaches the apex unhindered goes on as a diverging
+  // beam from it (BeamKind::PastFocus). Never with an apex at infinity.
+  bool converging = false;
   int light = 0;
   // The wavelength band (see Bands) once the beam has been dispersed; -1 while
   // it carries all bands together (its ior is then the material's own).
@@ -50,8 +63,10 @@ struct FRUSTRA_API Beam {
   // flux over its measure: uniform by construction).
   Spectrum intensity{0.0};
   // The spot light's axis as seen in this beam's frame (each mirror reflects
-  // it), so that the falloff of a direction w here is f(axis . w). None when
-  // the intensity is uniform over the beam (point lights, refracted beams).
+  // it), so that the falloff of a direction w from the apex is f(axis . w)
+  // (in a converging beam w is against the light, so the axis is reversed).
+  // None when the intensity is uniform over the beam (point lights, refracted
+  // beams, reflections in smooth mirrors).
   std::optional<Vec3> axis;
   // Where the beam is in the tree, as a path: the primary beam's index, then
   // per generation the child's index among its parent's children, and "q<i>"
@@ -79,6 +94,9 @@ struct FRUSTRA_API Beam {
   }
   // The polygon spanned by the corners: every direction of the beam crosses it.
   ConvexPolygon base() const { return {corners}; }
+  // The direction (not normalised) in which the light travels at x, as its
+  // apex has it (a fitted apex's rays differ from the true ones: see rays).
+  Vec3 travel(const Vec3& x) const { return apex.light_at(x, converging); }
 };
 
 }  // namespace frustra

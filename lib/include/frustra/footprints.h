@@ -36,6 +36,7 @@ struct FRUSTRA_API Footprint {
   int light = 0;
   bool front = true;                  // which side of the triangle the light reached
   Apex apex;
+  bool converging = false;            // the light travels towards the apex (Beam::converging)
   Spectrum intensity{0.0};            // W/sr (W/m^2 at infinity) before the falloff
   std::optional<Vec3> axis;           // the spot falloff's axis in the beam's frame
   // For a beam with true rays (ray_field.h), the pieces and the section are

@@ -107,10 +107,13 @@ struct FRUSTRA_API TraceStats {
   std::uint64_t culled = 0;              // beams below the flux threshold
   std::uint64_t truncated = 0;           // beams beyond the depth cap, or over the budget
   std::uint64_t over_budget = 0;         // of those, beams not traced for the beam budget
-  // Children not spawned (their flux culled) because their apex was not
-  // behind the surface they leave: a light in the plane of a mirror, or a
-  // refracted beam's fitted apex gone wrong.
+  // Children not spawned (their flux culled) because their apex was on the
+  // wrong side of the surface they leave (behind it for a diverging beam, in
+  // front for a converging one) or in its plane: a light in the plane of a
+  // mirror, or a fitted apex gone wrong.
   std::uint64_t inside_out = 0;
+  std::uint64_t converging = 0;  // of the children, those focused to a real point (smooth surfaces)
+  std::uint64_t past_focus = 0;  // beams of light going on past such a focus
   int max_generation = 0;                // deepest beam traced
   // Largest |parts / beam - 1| corrected in a split, relative to the beam's
   // measure or for a needle its width squared (see measure_scale).

@@ -1,0 +1,194 @@
+// The light pass on smooth surfaces: each ray reflects and refracts at the
+// shading normal where it meets the surface, so a tessellated lens or dish
+// focuses light as the true surface would, to a real point in front of it
+// (converging beams) and on past it. Checked against closed-form optics.
+#include "frustra/footprints.h"
+#include "frustra/tracer.h"
+#include "support/scene_builder.h"
+#include "surface_optics.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <mutex>
+#include <vector>
+
+namespace frustra {
+namespace {
+
+using testing::add_directional_light;
+using testing::add_material;
+using testing::add_sphere;
+
+// A pencil of focused light: a beam's apex and its corners' true rays (see
+// Beam::rays), and the height h above the optical axis of the light that
+// formed it.
+struct Pencil {
+  double h;
+  Apex apex;
+  std::vector<Vec3> corners, rays;
+};
+
+// A focus as a function of height: (h, where the pencil at h focuses).
+using Foci = std::vector<std::pair<double, double>>;
+
+// The paraxial limit of the foci: the intercept of a least-squares line
+// against h^2 (spherical aberration moves a pencil's focus by a multiple of h^2).
+double paraxial(const Foci& foci) {
+  double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (const auto& [h, y] : foci) {
+    const double x = h * h;
+    n += 1, sx += x, sy += y, sxx += x * x, sxy += x * y;
+  }
+  EXPECT_GE(n, 8) << "too few pencils near the axis";
+  const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+  const double focus = (sy - slope * sx) / n;
+  std::printf("paraxial focus %.6f from %g pencils\n", focus, n);
+  return focus;
+}
+
+// `coordinate` of the finite apexes of the pencils below height h_max.
+template <class Coordinate>
+Foci apexes(const std::vector<Pencil>& pencils, double h_max, Coordinate&& coordinate) {
+  Foci out;
+  for (const Pencil& p : pencils)
+    if (p.h <= h_max && !p.apex.at_infinity) out.emplace_back(p.h, coordinate(p.apex.p));
+  return out;
+}
+
+double along_y(const Vec3& a) { return a.y; }
+
+// The scene's light traced to `depth` generations: the beams of that
+// generation in the air that came from a surface (not light gone on past a
+// focus), each with the height `height` gives of its section's centroid, or
+// with `of_parent`, of its parent's (for a lens: where the light entered it).
+template <class Height>
+std::vector<Pencil> focused_pencils(Scene& s, int depth, bool of_parent, Height&& height,
+                                    TraceStats* stats = nullptr) {
+  s.finalise();
+  std::vector<Pencil> pencils;
+  std::mutex lock;
+  TraceOptions o;
+  o.max_depth = depth;
+  o.on_split = [&](const SplitEvent& e) {
+    if (e.beam.kind == BeamKind::PastFocus) return;
+    for (const Beam& c : e.children) {
+      if (c.kind == BeamKind::PastFocus || c.generation != depth || c.medium != -1) continue;
+      const double h = height((of_parent ? e.beam : c).base().centroid());
+      const std::lock_guard<std::mutex> hold(lock);
+      pencils.push_back({h, c.apex, c.corners, c.rays});
+    }
+  };
+  const LightTransport t = trace_lights(s, o);
+  EXPECT_LT(t.ledger.total().rel_imbalance(), 1e-12);
+  if (stats) *stats = t.stats;
+  return pencils;
+}
+
+int solid_glass(Scene& s, double ior) {
+  const int glass = add_material(s, Spectrum(1.0), MaterialKind::Glass);
+  s.materials[glass].thin_walled = false;
+  s.materials[glass].ior = ior;
+  return glass;
+}
+
+// A ball lens: parallel light through a smooth glass ball of radius R and
+// index n focuses at n R / (2 (n - 1)) from its centre (paraxially), here
+// 1.5 R, on its axis.
+TEST(SmoothOptics, BallLensFocusesAtItsParaxialFocus) {
+  Scene s;
+  add_sphere(s, {0, 0, 0}, 1.0, 5, solid_glass(s, 1.5), true);
+  add_directional_light(s, {0, -1, 0}, Spectrum(1.0));
+  TraceStats stats;
+  const std::vector<Pencil> pencils =
+      focused_pencils(s, 2, true, [](const Vec3& q) { return std::hypot(q.x, q.z); }, &stats);
+  EXPECT_GT(stats.converging, 0u);
+  EXPECT_GT(stats.past_focus, 0u);
+  EXPECT_EQ(stats.inside_out, 0u);
+  EXPECT_NEAR(paraxial(apexes(pencils, 0.15, along_y)), -1.5, 1e-3);
+  EXPECT_NEAR(paraxial(apexes(pencils, 0.15, [](const Vec3& a) { return std::hypot(a.x, a.z); })), 0.0, 1e-3);
+}
+
+// A glass rod (a smooth cylinder of radius R along z) under parallel light
+// across its axis focuses it to a line, paraxially at n R / (2 (n - 1)) from
+// the axis, as the ball does in its plane.
+TEST(SmoothOptics, GlassRodFocusesToALine) {
+  Scene s;
+  const int glass = solid_glass(s, 1.5);
+  const int around = 256;
+  const double half = 1.0;
+  auto at = [&](int k, double z) {
+    const double phi = 2.0 * kPi * k / around;
+    return Vec3(std::cos(phi), std::sin(phi), z);
+  };
+  for (int k = 0; k < around; ++k) {
+    const Vec3 a = at(k, -half), b = at(k + 1, -half), c = at(k + 1, half), d = at(k, half);
+    for (const auto& [p, q, r] : {std::array<Vec3, 3>{a, b, c}, std::array<Vec3, 3>{a, c, d}}) {
+      Triangle t{{p, q, r}, glass};
+      t.shading = int(s.vertex_normals.size());
+      s.vertex_normals.push_back({Vec3(p.x, p.y, 0), Vec3(q.x, q.y, 0), Vec3(r.x, r.y, 0)});
+      s.triangles.push_back(t);
+    }
+    // The flat ends.
+    testing::add_outward(s, at(k, -half), at(k + 1, -half), Vec3(0, 0, -half), Vec3(0, 0, 0), glass);
+    testing::add_outward(s, at(k, half), at(k + 1, half), Vec3(0, 0, half), Vec3(0, 0, 0), glass);
+  }
+  for (const Triangle& t : s.triangles) ASSERT_GT(glm::dot(t.normal(), t.v[0] + t.v[1] + t.v[2]), 0.0);
+  add_directional_light(s, {0, -1, 0}, Spectrum(1.0));
+  TraceStats stats;
+  // Away from the ends, where the rod is a cylinder.
+  const std::vector<Pencil> pencils = focused_pencils(
+      s, 2, true, [&](const Vec3& q) { return std::abs(q.z) < 0.5 * half ? std::abs(q.x) : 1e9; }, &stats);
+  // A point apex cannot stand for a focal line: the true rays find it, where
+  // they cross the plane of the axis and the light.
+  Foci crossings;
+  for (const Pencil& p : pencils) {
+    if (p.h > 0.15) continue;
+    EXPECT_FALSE(p.rays.empty());
+    for (std::size_t k = 0; k < p.rays.size(); ++k)
+      if (p.rays[k].x != 0.0) crossings.emplace_back(p.h, p.corners[k].y - p.corners[k].x * p.rays[k].y / p.rays[k].x);
+  }
+  EXPECT_NEAR(paraxial(crossings), -1.5, 1e-3);
+}
+
+// A smooth paraboloid mirror y = a r^2 reflects light along its axis to its
+// focus at 1 / (4 a), from every point of it.
+TEST(SmoothOptics, ParaboloidMirrorFocusesParallelLight) {
+  Scene s;
+  const int mirror = add_material(s, Spectrum(0.9), MaterialKind::Mirror);
+  const double a = 0.25;
+  const int n = 48;
+  auto vertex = [&](int i, int k) {
+    const double x = -1.0 + 2.0 * i / n, z = -1.0 + 2.0 * k / n;
+    return Vec3(x, a * (x * x + z * z), z);
+  };
+  auto normal = [&](const Vec3& p) { return glm::normalize(Vec3(-2.0 * a * p.x, 1.0, -2.0 * a * p.z)); };
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < n; ++k) {
+      const Vec3 p = vertex(i, k), q = vertex(i + 1, k), r = vertex(i + 1, k + 1), w = vertex(i, k + 1);
+      for (const auto& [u, v, x] : {std::array<Vec3, 3>{p, w, r}, std::array<Vec3, 3>{p, r, q}}) {
+        Triangle t{{u, v, x}, mirror};
+        t.shading = int(s.vertex_normals.size());
+        s.vertex_normals.push_back({normal(u), normal(v), normal(x)});
+        s.triangles.push_back(t);
+      }
+    }
+  for (const Triangle& t : s.triangles) ASSERT_GT(t.normal().y, 0.0);
+  add_directional_light(s, {0, -1, 0}, Spectrum(1.0));
+  TraceStats stats;
+  const std::vector<Pencil> pencils =
+      focused_pencils(s, 1, false, [](const Vec3& q) { return std::hypot(q.x, q.z); }, &stats);
+  EXPECT_GT(stats.converging, 0u);
+  EXPECT_EQ(stats.inside_out, 0u);
+  const double f = 1.0 / (4.0 * a);
+  EXPECT_NEAR(paraxial(apexes(pencils, 0.3, along_y)), f, 1e-3);
+  double worst = 0.0;
+  for (const Pencil& p : pencils) worst = std::max(worst, p.apex.at_infinity ? kPi : glm::length(p.apex.p - Vec3(0, f, 0)));
+  EXPECT_LT(worst, 1e-2) << "a pencil's focus off the paraboloid's";
+}
+
+}  // namespace
+}  // namespace frustra
