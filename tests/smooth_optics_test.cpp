@@ -3,6 +3,7 @@
 // focuses light as the true surface would, to a real point in front of it
 // (converging beams) and on past it. Checked against closed-form optics.
 #include "frustra/footprints.h"
+#include "frustra/renderer.h"
 #include "frustra/tracer.h"
 #include "support/scene_builder.h"
 #include "surface_optics.h"
@@ -154,13 +155,12 @@ TEST(SmoothOptics, GlassRodFocusesToALine) {
   EXPECT_NEAR(paraxial(crossings), -1.5, 1e-3);
 }
 
-// A smooth paraboloid mirror y = a r^2 reflects light along its axis to its
-// focus at 1 / (4 a), from every point of it.
-TEST(SmoothOptics, ParaboloidMirrorFocusesParallelLight) {
-  Scene s;
+// A smooth paraboloid mirror y = r^2 / (4 f) over the square |x|, |z| <= 1
+// (reflectance 0.9, its front up), as an n x n grid of triangle pairs whose
+// vertex normals are the paraboloid's.
+void add_paraboloid(Scene& s, double f, int n) {
   const int mirror = add_material(s, Spectrum(0.9), MaterialKind::Mirror);
-  const double a = 0.25;
-  const int n = 48;
+  const double a = 1.0 / (4.0 * f);
   auto vertex = [&](int i, int k) {
     const double x = -1.0 + 2.0 * i / n, z = -1.0 + 2.0 * k / n;
     return Vec3(x, a * (x * x + z * z), z);
@@ -177,17 +177,62 @@ TEST(SmoothOptics, ParaboloidMirrorFocusesParallelLight) {
       }
     }
   for (const Triangle& t : s.triangles) ASSERT_GT(t.normal().y, 0.0);
+}
+
+// Parallel light along the paraboloid's axis reflects to its focus, from
+// every point of it.
+TEST(SmoothOptics, ParaboloidMirrorFocusesParallelLight) {
+  Scene s;
+  const double f = 1.0;
+  add_paraboloid(s, f, 48);
   add_directional_light(s, {0, -1, 0}, Spectrum(1.0));
   TraceStats stats;
   const std::vector<Pencil> pencils =
       focused_pencils(s, 1, false, [](const Vec3& q) { return std::hypot(q.x, q.z); }, &stats);
   EXPECT_GT(stats.converging, 0u);
   EXPECT_EQ(stats.inside_out, 0u);
-  const double f = 1.0 / (4.0 * a);
   EXPECT_NEAR(paraxial(apexes(pencils, 0.3, along_y)), f, 1e-3);
   double worst = 0.0;
   for (const Pencil& p : pencils) worst = std::max(worst, p.apex.at_infinity ? kPi : glm::length(p.apex.p - Vec3(0, f, 0)));
   EXPECT_LT(worst, 1e-2) << "a pencil's focus off the paraboloid's";
+}
+
+// Past the focus the light goes on as from a point source of intensity
+// I = E0 R f^2 / cos^4(b / 2) at angle b from the axis (the paraboloid's
+// aperture per solid angle about its focus), so a ceiling at height h above
+// the focus, lit from below, receives E = I cos^3(b) / h^2. The ceiling
+// (one-sided, off the axis) shadows part of the dish; the light it receives
+// comes through the focus from the other side.
+TEST(SmoothOptics, LightPastTheFocusSpreadsAsFromAPointSource) {
+  Scene s;
+  const double f = 1.0, e0 = 1.0, reflectance = 0.9, h = 2.0;
+  add_paraboloid(s, f, 48);
+  const int ceiling = add_material(s, Spectrum(0.5));
+  const int first = int(s.triangles.size());
+  testing::add_quad(s, {0.3, f + h, -0.3}, {0.9, f + h, -0.3}, {0.9, f + h, 0.3}, {0.3, f + h, 0.3}, ceiling);
+  ASSERT_LT(s.triangles.back().normal().y, 0.0);  // facing down
+  add_directional_light(s, {0, -1, 0}, Spectrum(e0));
+  s.finalise();
+  const LightTransport t = trace_lights(s);
+  EXPECT_LT(t.ledger.total().rel_imbalance(), 1e-12);
+  EXPECT_GT(t.stats.past_focus, 0u);
+  const FootprintIndex index(t.footprints, s.triangles);
+  double worst = 0.0;
+  // Points off the quad's diagonal, so each lies in one of its triangles.
+  for (const double x : {0.4, 0.6, 0.8})
+    for (const double z : {-0.15, 0.05, 0.25}) {
+      const Vec3 at(x, f + h, z);
+      const double cos_b = h / glm::length(at - Vec3(0, f, 0));
+      const double cos_half = std::sqrt((1.0 + cos_b) / 2.0);
+      const double want = e0 * reflectance * f * f / std::pow(cos_half, 4) * std::pow(cos_b, 3) / (h * h);
+      const double got = index.irradiance(s, first, at, true).x + index.irradiance(s, first + 1, at, true).x;
+      worst = std::max(worst, std::abs(got / want - 1.0));
+    }
+  // The mesh's own error: between its vertices the dish is flat, below the
+  // paraboloid (5e-3 at 48 x 48, 2e-3 at 96 x 96; the tolerance does not
+  // change it).
+  std::printf("past the focus: worst relative error %.2e\n", worst);
+  EXPECT_LT(worst, 1e-2);
 }
 
 }  // namespace

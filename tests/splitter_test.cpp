@@ -259,6 +259,44 @@ TEST(Splitter, ExactShadowOfASquare) {
   EXPECT_NEAR(sum(e.escaped), 3.0 * 5.0 * (4 * kPi - omega_floor), 1e-9 * sum(e.escaped));
 }
 
+// A converging beam (light travelling towards its apex, as a smooth lens
+// focuses it) from the square of half-width 1 at height 2 down to the origin:
+// what is seen is what lies nearest the light, not the apex; triangles are lit
+// on the side facing the light; nothing behind the near plane or past the
+// apex takes part. Square A at height 1.5 (half-width 0.5) shadows square B at
+// height 1, which covers the beam; the floor at -1 is past the focus.
+TEST(Splitter, ConvergingBeamsSeeWhatIsNearestTheLight) {
+  Scene s;
+  const int white = add_material(s, Spectrum(0.8));
+  add_quad(s, {-0.5, 1.5, -0.5}, {-0.5, 1.5, 0.5}, {0.5, 1.5, 0.5}, {0.5, 1.5, -0.5}, white);  // A: 0, 1
+  add_quad(s, {-1, 1, -1}, {-1, 1, 1}, {1, 1, 1}, {1, 1, -1}, white);                          // B: 2, 3
+  add_quad(s, {-3, -1, -3}, {-3, -1, 3}, {3, -1, 3}, {3, -1, -3}, white);                      // past the focus
+  add_quad(s, {-3, 3, -3}, {-3, 3, 3}, {3, 3, 3}, {3, 3, -3}, white);                          // behind the near plane
+  s.finalise();
+  Beam beam;
+  beam.apex = Vec3(0.0);
+  beam.converging = true;
+  ConvexPolygon section{{{-1, 2, -1}, {-1, 2, 1}, {1, 2, 1}, {1, 2, -1}}};
+  orient_positive(section, beam.apex);
+  beam.corners = section.v;
+  beam.near = PointPlane{Vec3(0, 2, 0), {1, 2, 0}, {0, 2, 1}};
+  if (beam.near->side(beam.apex) != Sign::Positive) beam.near = beam.near->flipped();
+  std::vector<int> candidates;
+  beam_candidates(s.triangles, s.bvh, beam, candidates);
+  const SplitResult split = split_beam(s.triangles, candidates, beam);
+  EXPECT_FALSE(exact_partition_defect(s.triangles, candidates, beam));
+  EXPECT_TRUE(split.escaped.empty());
+  double seen_a = 0.0, seen_b = 0.0;
+  for (const Fragment& f : split.fragments) {
+    ASSERT_LT(f.triangle, 4) << "past the focus or behind the near plane";
+    EXPECT_TRUE(f.front) << "lit from above";
+    (f.triangle < 2 ? seen_a : seen_b) += solid_angle(f.polygon, beam.apex.p);
+  }
+  const double whole = rect_solid_angle(-1, 1, -1, 1, 2), a = rect_solid_angle(-0.5, 0.5, -0.5, 0.5, 1.5);
+  EXPECT_NEAR(seen_a, a, 1e-12);
+  EXPECT_NEAR(seen_b, whole - a, 1e-12);
+}
+
 // A light exactly in the plane of a wall: the wall is seen edge-on, takes no
 // light and casts no shadow; everything still balances.
 TEST(Splitter, LightInThePlaneOfAWall) {
