@@ -30,10 +30,15 @@ d.get("beams", {}).pop("seconds", None)
 print(json.dumps(d, indent=1, sort_keys=True))' "$1"
 }
 
+# The candle holder's smooth thick glass grows a tree of millions of beams (each
+# curved facet spreads its reflections over the others): it runs on a budget.
+budget() { case $1 in *GlassHurricaneCandleHolder*) echo --max-beams 2000000;; esac; }
+
 for scene in "${scenes[@]}"; do
   name=$(realpath --relative-to="$here/.." "$scene" | tr '/' '_')
   log=$out/$name.log
-  if "$render" -q -w 64 -s 4 -t 2 -o "$out/$name.exr" --ledger-json "$out/$name.json" \
+  # shellcheck disable=SC2046
+  if "$render" -q -w 64 -s 4 -t 2 $(budget "$scene") -o "$out/$name.exr" --ledger-json "$out/$name.json" \
        "$scene" >"$log" 2>&1; then
     sha256sum <"$out/$name.exr" >"$out/$name.sha256"
     strip_timings "$out/$name.json" >"$out/$name.ledger"

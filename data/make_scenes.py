@@ -403,14 +403,16 @@ def direction_quaternion(d):
 
 
 def showcase(path, objects, mats, lights, light_nodes, eye, target, yfov, extra=None, extensions=()):
-    """objects: (name, triangles, material[, uvs per triangle])."""
+    """objects: (name, triangles, material[, uvs per triangle or None[, normals per triangle]])."""
     b = Buffer()
     meshes, nodes = [], []
     for obj in objects:
         name, tris, mat = obj[:3]
         attrs = {"POSITION": b.positions([p for t in tris for p in t])}
-        if len(obj) > 3:
+        if len(obj) > 3 and obj[3] is not None:
             attrs["TEXCOORD_0"] = b.add("2f", [uv for t in obj[3] for uv in t], 5126, "VEC2")
+        if len(obj) > 4:
+            attrs["NORMAL"] = b.add("3f", [n for t in obj[4] for n in t], 5126, "VEC3")
         meshes.append({"name": name, "primitives": [{"attributes": attrs, "material": mat}]})
         nodes.append({"name": name, "mesh": len(meshes) - 1})
     nodes += light_nodes
@@ -491,8 +493,9 @@ TILES = [[(235, 240, 240), (120, 175, 215)], [(120, 175, 215), (235, 240, 240)]]
 
 def pool_caustics():
     # Sunlight through a rippled water surface (ior 1.33, a little blue-green
-    # attenuation) onto a tiled pool floor: every water triangle refracts the
-    # parallel sun into a parallel beam, so the caustic network is exact.
+    # attenuation) onto a tiled pool floor. The water is smooth (the ripples'
+    # own normals at its vertices): its refracted light focuses into the
+    # caustic network the true surface makes, without seams at its edges.
     half, depth, rim = 1.5, 0.6, 0.85
     n = 60
     def height(x, z):
@@ -505,6 +508,14 @@ def pool_caustics():
             p = [(xs[i], height(xs[i], xs[k]), xs[k]), (xs[i], height(xs[i], xs[k + 1]), xs[k + 1]),
                  (xs[i + 1], height(xs[i + 1], xs[k + 1]), xs[k + 1]), (xs[i + 1], height(xs[i + 1], xs[k]), xs[k])]
             water += quad(*p)  # counter-clockwise seen from above: front up, towards the air
+    def normal(p):  # the rippled surface's, shared by the triangles around each vertex
+        x, z = p[0], p[2]
+        hx = 0.008 * 9.1 * math.cos(9.1 * x + 3.3 * z) - 0.006 * 5.2 * math.cos(-5.2 * x + 11.7 * z + 0.5) + \
+            0.005 * 13.9 * math.cos(13.9 * x - 6.1 * z + 2.0) + 0.004 * 4.0 * math.cos(4.0 * x + 15.0 * z + 1.0)
+        hz = 0.008 * 3.3 * math.cos(9.1 * x + 3.3 * z) + 0.006 * 11.7 * math.cos(-5.2 * x + 11.7 * z + 0.5) - \
+            0.005 * 6.1 * math.cos(13.9 * x - 6.1 * z + 2.0) + 0.004 * 15.0 * math.cos(4.0 * x + 15.0 * z + 1.0)
+        return normalise((-hx, 1.0, -hz))
+    water_normals = [tuple(normal(p) for p in t) for t in water]
     floor = quad((-half, 0, -half), (-half, 0, half), (half, 0, half), (half, 0, -half))
     walls = []
     for a, b_ in [((-half, -half), (half, -half)), ((half, -half), (half, half)), ((half, half), (-half, half)),
@@ -519,7 +530,7 @@ def pool_caustics():
     deck = [(a, b_, c) if cross(sub(b_, a), sub(c, a))[1] > 0 else (a, c, b_) for a, b_, c in deck]
     floor = [(a, b_, c) if cross(sub(b_, a), sub(c, a))[1] > 0 else (a, c, b_) for a, b_, c in floor]
     objects = [("pool_floor", floor, 0, grid_uv(floor, 4.0)), ("pool_walls", walls, 1), ("deck", deck, 2),
-               ("water", water, 3)]
+               ("water", water, 3, None, water_normals)]
     mats = [diffuse("tiles", (0.9, 0.9, 0.9), texture=0), diffuse("pool_wall", (0.55, 0.75, 0.85)),
             diffuse("stone", (0.7, 0.66, 0.6)), glass("water", 1.33, attenuation=((0.7, 0.9, 0.93), 1.5))]
     sun = normalise((0.3, -1.0, 0.2))
@@ -530,15 +541,17 @@ def pool_caustics():
 
 
 def glass_sphere_caustic():
-    # The default scene: a faceted glass ball over a tiled floor under a spot
-    # light. The caustic, the shadow's bright core, the glints of single
-    # facets, and the floor seen through the ball.
+    # The default scene: a smooth glass ball (a tessellated sphere with the
+    # sphere's normals at its vertices) over a tiled floor under a spot light.
+    # The focused caustic, the shadow around it, and the floor seen through the ball.
     floor = quad((-3, 0, -3), (-3, 0, 3), (3, 0, 3), (3, 0, -3))
     floor = [(a, b_, c) if cross(sub(b_, a), sub(c, a))[1] > 0 else (a, c, b_) for a, b_, c in floor]
     back = quad((-3, 0, -1.5), (3, 0, -1.5), (3, 2.5, -1.5), (-3, 2.5, -1.5))
     back = outward(back, (0.0, 1.0, -5.0))
-    ball = icosphere((0.0, 0.75, 0.0), 0.45, 3)
-    objects = [("floor", floor, 0, grid_uv(floor, 2.0)), ("back_wall", back, 1), ("ball", ball, 2)]
+    centre = (0.0, 0.75, 0.0)
+    ball = icosphere(centre, 0.45, 3)
+    ball_normals = [tuple(normalise(sub(p, centre)) for p in t) for t in ball]
+    objects = [("floor", floor, 0, grid_uv(floor, 2.0)), ("back_wall", back, 1), ("ball", ball, 2, None, ball_normals)]
     mats = [diffuse("tiles", (0.85, 0.85, 0.85), texture=0), diffuse("wall", (0.7, 0.65, 0.6)), glass("crystal", 1.5)]
     spot_pos = (0.35, 2.6, 0.25)
     lights = [{"name": "spot", "type": "spot", "color": [1.0, 0.95, 0.85], "intensity": 9000.0,

@@ -98,7 +98,8 @@ int solid_glass(Scene& s, double ior) {
 
 // A ball lens: parallel light through a smooth glass ball of radius R and
 // index n focuses at n R / (2 (n - 1)) from its centre (paraxially), here
-// 1.5 R, on its axis.
+// 1.5 R, on its axis. The mesh's own error decides the size: 5,120 faces
+// focus at 1.49885 R, 20,480 at 1.50007 R.
 TEST(SmoothOptics, BallLensFocusesAtItsParaxialFocus) {
   Scene s;
   add_sphere(s, {0, 0, 0}, 1.0, 5, solid_glass(s, 1.5), true);

@@ -67,7 +67,7 @@ TEST(Smooth, LoaderReadsVertexNormalsInWorldSpace) {
   }
   EXPECT_EQ(smooth, 4);
   EXPECT_TRUE(any_warning(s, "meshes[1].primitives[0].NORMAL: vertex normals that are zero"));
-  EXPECT_TRUE(any_warning(s, "meshes[0] ('Smooth'): smooth (vertex normals)"));
+  EXPECT_FALSE(any_warning(s, "meshes[0]"));  // smooth normals are honoured: nothing to warn of
 }
 
 // Normals equal to the faces' (a flat-shaded export) leave the triangles flat:

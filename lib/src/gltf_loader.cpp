@@ -566,7 +566,7 @@ void Loader::load_mesh(int mesh, const Mat4& world, int node) {
                                 std::to_string(m_->meshes.size()) + " meshes)");
   const bool flip = glm::determinant(world) < 0.0;  // mirrored instance: winding reverses
   const tinygltf::Mesh& src = m_->meshes[mesh];
-  bool normals_warned = false, smooth_mesh = false;
+  bool normals_warned = false;
   for (std::size_t pi = 0; pi < src.primitives.size(); ++pi) {
     const tinygltf::Primitive& prim = src.primitives[pi];
     const std::string element = at("meshes", mesh) + "." + at("primitives", pi);
@@ -685,7 +685,6 @@ void Loader::load_mesh(int mesh, const Mat4& world, int node) {
           case Shading::Smooth:
             tri.shading = int(scene_.vertex_normals.size());
             scene_.vertex_normals.push_back(flip ? std::array<Vec3, 3>{n[0], n[2], n[1]} : n);
-            smooth_mesh = true;
             break;
           case Shading::Unusable:
             if (!normals_warned)
@@ -698,9 +697,6 @@ void Loader::load_mesh(int mesh, const Mat4& world, int node) {
       scene_.triangles.push_back(tri);
     }
   }
-  if (smooth_mesh)
-    warn(at("meshes", mesh) + " ('" + src.name + "'): smooth (vertex normals): the camera shades, reflects and "
-         "refracts by them; the light pass still traces its triangles flat");
 }
 
 Scene Loader::load(const tinygltf::Model& model, const std::string& reader_warnings) {

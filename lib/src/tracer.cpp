@@ -154,6 +154,10 @@ void clean_section(ConvexPolygon& section, const Apex& apex) {
     }
 }
 
+// A beam whose true rays take more than this share of its light off its
+// fragments lands as its fitted apex has it (see LightPass::measure_parts).
+constexpr double kRecutMinShare = 0.5;
+
 // Mirror image of p in the plane through `o` with normal n.
 Vec3 reflect_point(const Vec3& p, const Vec3& o, const Vec3& n) {
   return p - n * (2.0 * glm::dot(p - o, n) / glm::dot(n, n));
@@ -167,7 +171,18 @@ Vec3 reflect_point(const Vec3& p, const Vec3& o, const Vec3& n) {
 struct Landing {
   std::optional<ConvexPolygon> frame;
   bool recut = false;
+  // The true rays crossed a focus on the way (their hits wind the other way):
+  // the footprint's section is `frame` reversed.
+  bool crossed = false;
   double density = 1.0;
+
+  // The recut fragment's section as its footprint keeps it: positively
+  // oriented from the beam's apex.
+  ConvexPolygon section() const {
+    ConvexPolygon s = *frame;
+    if (crossed) std::reverse(s.v.begin(), s.v.end());
+    return s;
+  }
 };
 
 // A footprint while its beam is booked: its pieces arrive fragment by
@@ -352,15 +367,38 @@ class LightPass {
       parts.total += m;
     }
     parts.split_total = parts.total;
+    const double escaped = parts.total;
+    std::vector<ConvexPolygon> as_split;  // the fragments before any recut
+    if (!beam.rays.empty())
+      for (const Fragment& frag : split.fragments) as_split.push_back(frag.polygon);
     for (Fragment& frag : split.fragments) {
-      double m = measure(beam, frag.polygon);
+      const double m = measure(beam, frag.polygon);
       parts.split_total += m;
-      const Landing& at = parts.landings.emplace_back(land(beam, frag));
-      if (at.recut) m = measure(beam, frag.polygon) * at.density;
-      parts.fragments.push_back(beam.intensity * m);
-      parts.total += m;
+      land_part(beam, frag, m, true, parts);
+    }
+    // The true rays may move a beam's light between its fragments, and off
+    // them onto its neighbours' (whose recuts take it in); where they take
+    // most of it off, the fitted apex is too far from them for the recut to be
+    // trusted (the partition's correction would hand the light to what is
+    // left, slivers as like as not), and the beam lands as its apex has it.
+    if (!as_split.empty() && parts.total < kRecutMinShare * parts.split_total) {
+      parts.total = escaped;
+      parts.fragments.clear();
+      parts.landings.clear();
+      for (std::size_t i = 0; i < split.fragments.size(); ++i) {
+        split.fragments[i].polygon = std::move(as_split[i]);
+        land_part(beam, split.fragments[i], measure(beam, split.fragments[i].polygon), false, parts);
+      }
     }
     return parts;
+  }
+
+  // Adds fragment `frag` (of measure m as split) to `parts` as it lands.
+  void land_part(const Beam& beam, Fragment& frag, double m, bool may_recut, PartFluxes& parts) const {
+    const Landing& at = parts.landings.emplace_back(land(beam, frag, may_recut));
+    if (at.recut) m = measure(beam, frag.polygon) * at.density;
+    parts.fragments.push_back(beam.intensity * m);
+    parts.total += m;
   }
 
   // The parts partition the beam, so their fluxes add up to the beam's to
@@ -501,7 +539,7 @@ class LightPass {
   // carrying the flux the true rays bring it. Only the whole ones: where
   // something in front took part of a fragment, the split's shadow lines are
   // the apex's, and the fragment stays as it is.
-  Landing land(const Beam& beam, Fragment& frag) const {
+  Landing land(const Beam& beam, Fragment& frag, bool may_recut) const {
     Landing at;
     if (beam.rays.empty()) return at;
     const Triangle& tri = scene_.triangles[frag.triangle];
@@ -511,14 +549,20 @@ class LightPass {
     std::optional<ConvexPolygon> truth = ray_hits(section, beam.rays, tri.v[0], n);
     if (!cone) return at;
     at.frame = std::move(cone);
-    // Where the true rays cross a focal line before the plane, their hits
-    // wind the other way: no recut (the fitted cone is all there is).
-    if (!frag.whole || !truth || glm::dot(vector_area(*truth), n) * glm::dot(vector_area(*at.frame), n) <= 0.0)
-      return at;
+    if (!may_recut || !frag.whole || !truth) return at;
+    // Where the true rays cross a focus (or a focal line) before the plane and
+    // the apex's do not, their hits wind the other way: the light lands on
+    // them all the same, the pencil turned over.
+    const double winding = glm::dot(vector_area(*truth), n) * glm::dot(vector_area(*at.frame), n);
+    if (!(winding != 0.0)) return at;
+    const bool crossed = winding < 0.0;
     ConvexPolygon recut{{tri.v[0], tri.v[1], tri.v[2]}};
     orient_positive(recut, beam.apex);
-    for (std::size_t k = 0; k < truth->v.size() && !recut.empty(); ++k)
-      recut = clip(recut, PointPlane{beam.apex, truth->v[k], truth->v[(k + 1) % truth->v.size()]});
+    const std::size_t m = truth->v.size();
+    for (std::size_t k = 0; k < m && !recut.empty(); ++k) {
+      const Vec3 &p = truth->v[k], &q = truth->v[(k + 1) % m];
+      recut = clip(recut, crossed ? PointPlane{beam.apex, q, p} : PointPlane{beam.apex, p, q});
+    }
     normalise_against(recut, beam.apex);
     if (recut.empty()) {
       // The true rays miss the triangle: their light lands on its neighbours.
@@ -533,6 +577,7 @@ class LightPass {
     frag.polygon = std::move(recut);
     at.frame = std::move(truth);
     at.recut = true;
+    at.crossed = crossed;
     at.density = m_cone / m_true;
     return at;
   }
@@ -578,7 +623,7 @@ class LightPass {
       f.intensity = beam.intensity;
       f.axis = beam.axis;
       f.converging = beam.converging;
-      d.section = hit.at.recut ? *hit.at.frame : beam.base();
+      d.section = hit.at.recut ? hit.at.section() : beam.base();
       if (beam.medium >= 0 && beam.start && scene_.materials[beam.medium].attenuates()) {
         d.medium_entry = beam.start;
         f.extinction = scene_.materials[beam.medium].extinction();
@@ -727,12 +772,16 @@ class LightPass {
   // The apex fitted to a child's true rays `dirs` at the corners `points` of
   // its section: their lines' nearest point, or on a smooth triangle (whose
   // rays may be all but parallel: a flat patch of a smooth mesh, the wrong-side
-  // rule's geometric normal) their mean direction where that fits them better.
-  static FittedApex fit_rays(const FragmentHit& hit, const std::vector<Vec3>& points, const std::vector<Vec3>& dirs) {
+  // rule's geometric normal) their mean direction where they are parallel to
+  // the tolerance and that fits them better, or the point is not finite. (Not
+  // merely where it fits better: an astigmatic pencil fits no point well, and
+  // made parallel it would lose its spread, its light landing on a spot.)
+  FittedApex fit_rays(const FragmentHit& hit, const std::vector<Vec3>& points, const std::vector<Vec3>& dirs) const {
     const FittedApex fit = fit_virtual_apex(points, dirs);
     if (!hit.smooth()) return fit;
     const FittedApex parallel = fit_parallel(points, dirs);
-    return parallel.error < fit.error ? parallel : fit;
+    const bool finite = std::isfinite(fit.apex.p.x + fit.apex.p.y + fit.apex.p.z);
+    return !finite || (parallel.error < fit.error && parallel.error <= options_.tolerance) ? parallel : fit;
   }
 
   // The apex of a refracted child whose fit failed (its rays parallel, or some
