@@ -493,9 +493,8 @@ TILES = [[(235, 240, 240), (120, 175, 215)], [(120, 175, 215), (235, 240, 240)]]
 
 def pool_caustics():
     # Sunlight through a rippled water surface (ior 1.33, a little blue-green
-    # attenuation) onto a tiled pool floor. The water is smooth (the ripples'
-    # own normals at its vertices): its refracted light focuses into the
-    # caustic network the true surface makes, without seams at its edges.
+    # attenuation) onto a tiled pool floor: every water triangle refracts the
+    # parallel sun into a parallel beam, so the caustic network is exact.
     half, depth, rim = 1.5, 0.6, 0.85
     n = 60
     def height(x, z):
@@ -508,14 +507,6 @@ def pool_caustics():
             p = [(xs[i], height(xs[i], xs[k]), xs[k]), (xs[i], height(xs[i], xs[k + 1]), xs[k + 1]),
                  (xs[i + 1], height(xs[i + 1], xs[k + 1]), xs[k + 1]), (xs[i + 1], height(xs[i + 1], xs[k]), xs[k])]
             water += quad(*p)  # counter-clockwise seen from above: front up, towards the air
-    def normal(p):  # the rippled surface's, shared by the triangles around each vertex
-        x, z = p[0], p[2]
-        hx = 0.008 * 9.1 * math.cos(9.1 * x + 3.3 * z) - 0.006 * 5.2 * math.cos(-5.2 * x + 11.7 * z + 0.5) + \
-            0.005 * 13.9 * math.cos(13.9 * x - 6.1 * z + 2.0) + 0.004 * 4.0 * math.cos(4.0 * x + 15.0 * z + 1.0)
-        hz = 0.008 * 3.3 * math.cos(9.1 * x + 3.3 * z) + 0.006 * 11.7 * math.cos(-5.2 * x + 11.7 * z + 0.5) - \
-            0.005 * 6.1 * math.cos(13.9 * x - 6.1 * z + 2.0) + 0.004 * 15.0 * math.cos(4.0 * x + 15.0 * z + 1.0)
-        return normalise((-hx, 1.0, -hz))
-    water_normals = [tuple(normal(p) for p in t) for t in water]
     floor = quad((-half, 0, -half), (-half, 0, half), (half, 0, half), (half, 0, -half))
     walls = []
     for a, b_ in [((-half, -half), (half, -half)), ((half, -half), (half, half)), ((half, half), (-half, half)),
@@ -530,7 +521,7 @@ def pool_caustics():
     deck = [(a, b_, c) if cross(sub(b_, a), sub(c, a))[1] > 0 else (a, c, b_) for a, b_, c in deck]
     floor = [(a, b_, c) if cross(sub(b_, a), sub(c, a))[1] > 0 else (a, c, b_) for a, b_, c in floor]
     objects = [("pool_floor", floor, 0, grid_uv(floor, 4.0)), ("pool_walls", walls, 1), ("deck", deck, 2),
-               ("water", water, 3, None, water_normals)]
+               ("water", water, 3)]
     mats = [diffuse("tiles", (0.9, 0.9, 0.9), texture=0), diffuse("pool_wall", (0.55, 0.75, 0.85)),
             diffuse("stone", (0.7, 0.66, 0.6)), glass("water", 1.33, attenuation=((0.7, 0.9, 0.93), 1.5))]
     sun = normalise((0.3, -1.0, 0.2))
