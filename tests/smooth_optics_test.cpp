@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <array>
+#include <vector>
 #include <cmath>
 #include <cstdio>
 #include <mutex>
@@ -99,7 +100,7 @@ int solid_glass(Scene& s, double ior) {
 // A ball lens: parallel light through a smooth glass ball of radius R and
 // index n focuses at n R / (2 (n - 1)) from its centre (paraxially), here
 // 1.5 R, on its axis. The mesh's own error decides the size: 5,120 faces
-// focus at 1.49885 R, 20,480 at 1.50007 R.
+// focus at 1.49885 R, 20,480 at 1.50008 R.
 TEST(SmoothOptics, BallLensFocusesAtItsParaxialFocus) {
   Scene s;
   add_sphere(s, {0, 0, 0}, 1.0, 5, solid_glass(s, 1.5), true);
@@ -234,6 +235,75 @@ TEST(SmoothOptics, LightPastTheFocusSpreadsAsFromAPointSource) {
   // change it).
   std::printf("past the focus: worst relative error %.2e\n", worst);
   EXPECT_LT(worst, 1e-2);
+}
+
+// Sunlight through a rippled water surface (ior 1.33) onto a floor 0.6 below:
+// the largest jump in the floor's irradiance between points 0.2 mm apart
+// along a line under the water, relative to the mean there. Flat,
+// neighbouring facets refract the sun into parallel beams that part or
+// overlap along their shared edges: seams of a sizeable part of it. Smooth
+// (the ripples' normals at the vertices), neighbours share their edges' rays.
+double largest_seam(bool smooth, double tolerance, int subdivision) {
+  Scene s;
+  const int floor = add_material(s, Spectrum(0.8));
+  testing::add_quad(s, {-2, 0, -2}, {-2, 0, 2}, {2, 0, 2}, {2, 0, -2}, floor);
+  const int water = solid_glass(s, 1.33);
+  const int n = 12;
+  const double half = 0.5;
+  auto height = [](double x, double z) {
+    return 0.6 + 0.01 * std::sin(9.1 * x + 3.3 * z) + 0.008 * std::sin(-5.2 * x + 11.7 * z);
+  };
+  auto normal = [](const Vec3& p) {
+    const double u = 9.1 * p.x + 3.3 * p.z, w = -5.2 * p.x + 11.7 * p.z;
+    const double hx = 0.01 * 9.1 * std::cos(u) - 0.008 * 5.2 * std::cos(w);
+    const double hz = 0.01 * 3.3 * std::cos(u) + 0.008 * 11.7 * std::cos(w);
+    return glm::normalize(Vec3(-hx, 1.0, -hz));
+  };
+  auto vertex = [&](int i, int k) {
+    const double x = -half + 2.0 * half * i / n, z = -half + 2.0 * half * k / n;
+    return Vec3(x, height(x, z), z);
+  };
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < n; ++k) {
+      const Vec3 p = vertex(i, k), q = vertex(i + 1, k), r = vertex(i + 1, k + 1), w = vertex(i, k + 1);
+      for (const auto& [a, b, c] : {std::array<Vec3, 3>{p, w, r}, std::array<Vec3, 3>{p, r, q}}) {
+        Triangle t{{a, b, c}, water};
+        if (smooth) {
+          t.shading = int(s.vertex_normals.size());
+          s.vertex_normals.push_back({normal(a), normal(b), normal(c)});
+        }
+        s.triangles.push_back(t);
+      }
+    }
+  add_directional_light(s, {0.3, -1.0, 0.2}, Spectrum(1.0));
+  s.finalise();
+  TraceOptions o;
+  o.tolerance = tolerance;
+  o.max_fragment_subdivision = subdivision;
+  const LightTransport t = trace_lights(s, o);
+  EXPECT_LT(t.ledger.total().rel_imbalance(), 1e-12);
+  const FootprintIndex index(t.footprints, s.triangles);
+  std::vector<double> e;  // off the floor quad's diagonal
+  for (int j = 0; j <= 1500; ++j) {
+    const Vec3 x(-0.05 + 0.3 * j / 1500.0, 0.0, 0.17);
+    e.push_back(index.irradiance(s, 0, x, true).x + index.irradiance(s, 1, x, true).x);
+  }
+  double mean = 0.0, jump = 0.0;
+  for (const double v : e) mean += v / double(e.size());
+  for (std::size_t j = 1; j < e.size(); ++j) jump = std::max(jump, std::abs(e[j] - e[j - 1]));
+  return jump / mean;
+}
+
+// Measured: flat 0.91; smooth 0.13 cut once (the default), 0.20 uncut. Not
+// yet: cut twice or more, seams come back (0.93): pieces of one fragment cut
+// deeper than their neighbours' do not share their rays.
+TEST(SmoothOptics, SmoothWaterCastsNoSeams) {
+  const double flat = largest_seam(false, 1e-3, 1);
+  const double uncut = largest_seam(true, 1e-3, 0), smooth = largest_seam(true, 1e-3, 1);
+  std::printf("largest jump: flat %.3f, smooth %.4f (uncut %.4f)\n", flat, smooth, uncut);
+  EXPECT_GT(flat, 0.5);
+  EXPECT_LT(smooth, 0.25 * flat);
+  EXPECT_LT(uncut, 0.25 * flat);
 }
 
 }  // namespace

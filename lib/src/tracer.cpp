@@ -158,6 +158,7 @@ void clean_section(ConvexPolygon& section, const Apex& apex) {
 // fragments lands as its fitted apex has it (see LightPass::measure_parts).
 constexpr double kRecutMinShare = 0.5;
 
+
 // Mirror image of p in the plane through `o` with normal n.
 Vec3 reflect_point(const Vec3& p, const Vec3& o, const Vec3& n) {
   return p - n * (2.0 * glm::dot(p - o, n) / glm::dot(n, n));
@@ -549,19 +550,39 @@ class LightPass {
     std::optional<ConvexPolygon> truth = ray_hits(section, beam.rays, tri.v[0], n);
     if (!cone) return at;
     at.frame = std::move(cone);
-    if (!may_recut || !frag.whole || !truth) return at;
+    // A partial fragment of a curved beam (see Beam::curved) is carried over
+    // to where the true rays take it, when the map is affine (a triangular
+    // beam); any other keeps the apex's landing.
+    const bool carried = !frag.whole && beam.curved && section.v.size() == 3;
+    if (!may_recut || (!frag.whole && !carried) || !truth) return at;
     // Where the true rays cross a focus (or a focal line) before the plane and
     // the apex's do not, their hits wind the other way: the light lands on
     // them all the same, the pencil turned over.
     const double winding = glm::dot(vector_area(*truth), n) * glm::dot(vector_area(*at.frame), n);
     if (!(winding != 0.0)) return at;
     const bool crossed = winding < 0.0;
-    ConvexPolygon recut{{tri.v[0], tri.v[1], tri.v[2]}};
-    orient_positive(recut, beam.apex);
-    const std::size_t m = truth->v.size();
-    for (std::size_t k = 0; k < m && !recut.empty(); ++k) {
-      const Vec3 &p = truth->v[k], &q = truth->v[(k + 1) % m];
-      recut = clip(recut, crossed ? PointPlane{beam.apex, q, p} : PointPlane{beam.apex, p, q});
+    ConvexPolygon recut;
+    if (carried) {
+      // The fragment's image under the affine map of the apex's hits onto the
+      // true ones, on the triangle.
+      const Triangle from{{at.frame->v[0], at.frame->v[1], at.frame->v[2]}};
+      for (const Vec3& x : frag.polygon.v) {
+        const Vec3 b = from.barycentric(x);
+        recut.v.push_back(truth->v[0] * b[0] + truth->v[1] * b[1] + truth->v[2] * b[2]);
+      }
+      orient_positive(recut, beam.apex);
+      ConvexPolygon on{{tri.v[0], tri.v[1], tri.v[2]}};
+      orient_positive(on, beam.apex);
+      for (std::size_t k = 0; k < 3 && !recut.empty(); ++k)
+        recut = clip(recut, PointPlane{beam.apex, on.v[k], on.v[(k + 1) % 3]});
+    } else {
+      recut = ConvexPolygon{{tri.v[0], tri.v[1], tri.v[2]}};
+      orient_positive(recut, beam.apex);
+      const std::size_t m = truth->v.size();
+      for (std::size_t k = 0; k < m && !recut.empty(); ++k) {
+        const Vec3 &p = truth->v[k], &q = truth->v[(k + 1) % m];
+        recut = clip(recut, crossed ? PointPlane{beam.apex, q, p} : PointPlane{beam.apex, p, q});
+      }
     }
     normalise_against(recut, beam.apex);
     if (recut.empty()) {
@@ -774,8 +795,8 @@ class LightPass {
   // rays may be all but parallel: a flat patch of a smooth mesh, the wrong-side
   // rule's geometric normal) their mean direction where they are parallel to
   // the tolerance and that fits them better, or the point is not finite. (Not
-  // merely where it fits better: an astigmatic pencil fits no point well, and
-  // made parallel it would lose its spread, its light landing on a spot.)
+  // wherever it fits better: an astigmatic pencil fits no point well, and made
+  // parallel it would lose its spread, its light landing on a spot.)
   FittedApex fit_rays(const FragmentHit& hit, const std::vector<Vec3>& points, const std::vector<Vec3>& dirs) const {
     const FittedApex fit = fit_virtual_apex(points, dirs);
     if (!hit.smooth()) return fit;
@@ -945,6 +966,7 @@ class LightPass {
     }
     child.near = near;
     child.start = near;
+    child.curved = parent.curved || hit.smooth();
     // A diverging beam's apex must lie behind the surface it leaves, a
     // converging one's in front; any other (a light in the plane of a mirror,
     // a fit gone wrong) would turn the cone inside out.

@@ -34,6 +34,11 @@ struct FRUSTRA_API Beam {
   // a fitted one (refracted beams and what they become; see ray_field.h);
   // empty when every ray of the beam comes from the apex.
   std::vector<Vec3> rays;
+  // Whether a smooth surface bent those rays on the way (the beam or one it
+  // came from left a smooth triangle): its fitted apex may then be far from
+  // them, and where its light lands is taken from them wherever it can be
+  // (see LightPass::land); a flat surface's fits are within the tolerance.
+  bool curved = false;
   // The surface the beam left (a mirror's plane), oriented so that the beam
   // travels into its positive side: only geometry strictly beyond it can be hit.
   // None for primary beams, whose apex is the light itself.
