@@ -537,9 +537,10 @@ class LightPass {
   // whole fragment is recut to where they land: its triangle clipped by the
   // planes through the apex and the true rays' hits on its plane (on that
   // plane, the lines through the hits, which two beams sharing a side share),
-  // carrying the flux the true rays bring it. Only the whole ones: where
-  // something in front took part of a fragment, the split's shadow lines are
-  // the apex's, and the fragment stays as it is.
+  // carrying the flux the true rays bring it. Where something in front took
+  // part of a fragment, the split's shadow lines are the apex's: the fragment
+  // stays as it is, unless a smooth surface bent the beam's rays (its fit may
+  // be far from them; see `carried`). Without `may_recut`, the apex's landing.
   Landing land(const Beam& beam, Fragment& frag, bool may_recut) const {
     Landing at;
     if (beam.rays.empty()) return at;
