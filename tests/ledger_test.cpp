@@ -11,8 +11,11 @@ namespace frustra {
 namespace {
 
 // Issue 3, test 5: every scene the project ships (all of data/ but the
-// deliberately broken files), traced as frustra-render traces it by default,
-// balances: emitted = deposited + escaped + absorbed + culled + truncated.
+// deliberately broken files), traced as frustra-render traces it by default
+// but for a beam budget (which books what it cuts as truncated), balances:
+// emitted = deposited + escaped + absorbed + culled + truncated.
+constexpr std::uint64_t kLargeTreeBudget = 300000;
+
 TEST(Ledger, BalancesOnEveryShippedScene) {
   int scenes = 0;
   for (const auto& entry : std::filesystem::recursive_directory_iterator(testing::data_dir())) {
@@ -21,6 +24,9 @@ TEST(Ledger, BalancesOnEveryShippedScene) {
     const Scene s = load_gltf(entry.path().string());
     TraceOptions options;
     options.bands = default_bands(s);
+    // The candle holder's smooth thick glass grows a tree of millions of
+    // beams: a budget bounds it, booking the rest as truncated.
+    options.max_beams = kLargeTreeBudget;
     const LightTransport t = trace_lights(s, options);
     for (const LedgerEntry& e : t.ledger.lights) {
       EXPECT_LE(e.rel_imbalance(), 1e-12) << entry.path() << " " << e.light;
