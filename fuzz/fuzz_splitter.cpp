@@ -2,7 +2,8 @@
 // coordinates the bytes pick from a coarse grid (half units in [-2, 2], and
 // the apex above them), so that coplanar, collinear, coincident and touching
 // configurations are the common case. The apex may be at infinity, and the
-// beam may have a near plane. Checks, on the default (filtered) kernel's
+// beam may have a near plane, and with one converge (its light travelling
+// towards a finite apex). Checks, on the default (filtered) kernel's
 // result: every vertex finite, the fragments plus the escaped part add up to
 // the beam's measure (the partition) to 1e-9, and no two of them share more
 // than a rounding-sized sliver (1e-12 of the beam). With exact constructions
@@ -59,7 +60,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (flags & 2) {
     PointPlane near{in.point(), in.point(), in.point()};
     if (collinear(near.a.p, near.b, near.c) || near.side(beam.apex) == Sign::Zero) return 0;
-    if (near.side(beam.apex) == Sign::Positive) near = near.flipped();
+    // A converging beam (light travelling towards a finite apex, as a smooth
+    // lens sends it) has its apex in front of its near plane, any other behind.
+    beam.converging = (flags & 4) && !beam.apex.at_infinity;
+    if ((near.side(beam.apex) == Sign::Positive) != beam.converging) near = near.flipped();
     beam.near = near;
   }
   std::vector<Triangle> tris;
