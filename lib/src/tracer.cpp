@@ -175,6 +175,8 @@ struct Landing {
   // The true rays crossed a focus on the way (their hits wind the other way):
   // the footprint's section is `frame` reversed.
   bool crossed = false;
+  // The fragment as split, when the recut changed it (see measure_parts).
+  std::optional<ConvexPolygon> as_split;
   double density = 1.0;
 
   // The recut fragment's section as its footprint keeps it: positively
@@ -369,9 +371,6 @@ class LightPass {
     }
     parts.split_total = parts.total;
     const double escaped = parts.total;
-    std::vector<ConvexPolygon> as_split;  // the fragments before any recut
-    if (!beam.rays.empty())
-      for (const Fragment& frag : split.fragments) as_split.push_back(frag.polygon);
     for (Fragment& frag : split.fragments) {
       const double m = measure(beam, frag.polygon);
       parts.split_total += m;
@@ -382,13 +381,15 @@ class LightPass {
     // most of it off, the fitted apex is too far from them for the recut to be
     // trusted (the partition's correction would hand the light to what is
     // left, slivers as like as not), and the beam lands as its apex has it.
-    if (!as_split.empty() && parts.total < kRecutMinShare * parts.split_total) {
+    if (!beam.rays.empty() && parts.total < kRecutMinShare * parts.split_total) {
+      std::vector<Landing> landed;
+      landed.swap(parts.landings);
       parts.total = escaped;
       parts.fragments.clear();
-      parts.landings.clear();
       for (std::size_t i = 0; i < split.fragments.size(); ++i) {
-        split.fragments[i].polygon = std::move(as_split[i]);
-        land_part(beam, split.fragments[i], measure(beam, split.fragments[i].polygon), false, parts);
+        Fragment& frag = split.fragments[i];
+        if (landed[i].as_split) frag.polygon = std::move(*landed[i].as_split);
+        land_part(beam, frag, measure(beam, frag.polygon), false, parts);
       }
     }
     return parts;
@@ -588,6 +589,7 @@ class LightPass {
     normalise_against(recut, beam.apex);
     if (recut.empty()) {
       // The true rays miss the triangle: their light lands on its neighbours.
+      at.as_split = std::move(frag.polygon);
       frag.polygon.v.clear();
       at.recut = true;
       return at;
@@ -596,6 +598,7 @@ class LightPass {
     // rays cover `truth`: so much denser (or sparser) is their light.
     const double m_cone = measure(beam, *at.frame), m_true = measure(beam, *truth);
     if (!(m_cone > 0.0) || !(m_true > 0.0)) return at;
+    at.as_split = std::move(frag.polygon);
     frag.polygon = std::move(recut);
     at.frame = std::move(truth);
     at.recut = true;
