@@ -493,13 +493,19 @@ TILES = [[(235, 240, 240), (120, 175, 215)], [(120, 175, 215), (235, 240, 240)]]
 
 def pool_caustics():
     # Sunlight through a rippled water surface (ior 1.33, a little blue-green
-    # attenuation) onto a tiled pool floor: every water triangle refracts the
-    # parallel sun into a parallel beam, so the caustic network is exact.
+    # attenuation) onto a tiled pool floor. The water is smooth: its normals
+    # are the height field's, so the caustic network has no seams.
     half, depth, rim = 1.5, 0.6, 0.85
     n = 60
     def height(x, z):
         return depth + 0.008 * math.sin(9.1 * x + 3.3 * z) + 0.006 * math.sin(-5.2 * x + 11.7 * z + 0.5) + \
             0.005 * math.sin(13.9 * x - 6.1 * z + 2.0) + 0.004 * math.sin(4.0 * x + 15.0 * z + 1.0)
+    def normal(x, z):  # the height field's: (-dh/dx, 1, -dh/dz)
+        dx = 0.008 * 9.1 * math.cos(9.1 * x + 3.3 * z) - 0.006 * 5.2 * math.cos(-5.2 * x + 11.7 * z + 0.5) + \
+            0.005 * 13.9 * math.cos(13.9 * x - 6.1 * z + 2.0) + 0.004 * 4.0 * math.cos(4.0 * x + 15.0 * z + 1.0)
+        dz = 0.008 * 3.3 * math.cos(9.1 * x + 3.3 * z) + 0.006 * 11.7 * math.cos(-5.2 * x + 11.7 * z + 0.5) - \
+            0.005 * 6.1 * math.cos(13.9 * x - 6.1 * z + 2.0) + 0.004 * 15.0 * math.cos(4.0 * x + 15.0 * z + 1.0)
+        return normalise((-dx, 1.0, -dz))
     xs = [-half + 2 * half * i / n for i in range(n + 1)]
     water = []
     for i in range(n):
@@ -520,8 +526,9 @@ def pool_caustics():
         quad((half, rim, -half), (half, rim, half), (big, rim, half), (big, rim, -half))
     deck = [(a, b_, c) if cross(sub(b_, a), sub(c, a))[1] > 0 else (a, c, b_) for a, b_, c in deck]
     floor = [(a, b_, c) if cross(sub(b_, a), sub(c, a))[1] > 0 else (a, c, b_) for a, b_, c in floor]
+    water_normals = [tuple(normal(p[0], p[2]) for p in t) for t in water]
     objects = [("pool_floor", floor, 0, grid_uv(floor, 4.0)), ("pool_walls", walls, 1), ("deck", deck, 2),
-               ("water", water, 3)]
+               ("water", water, 3, None, water_normals)]
     mats = [diffuse("tiles", (0.9, 0.9, 0.9), texture=0), diffuse("pool_wall", (0.55, 0.75, 0.85)),
             diffuse("stone", (0.7, 0.66, 0.6)), glass("water", 1.33, attenuation=((0.7, 0.9, 0.93), 1.5))]
     sun = normalise((0.3, -1.0, 0.2))

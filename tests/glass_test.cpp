@@ -54,6 +54,36 @@ TEST(Optics, VirtualApexOfAPlanarInterface) {
   EXPECT_LT(fit.error, 1e-6);
 }
 
+TEST(Optics, PencilFitRecoversAPointAndFitsNearlyParallelRays) {
+  const std::vector<Vec3> points{{-1e-2, 0, -1e-2}, {1e-2, 0, -5e-3}, {2e-3, 0, 1e-2}};
+  // Rays through one point, leaving it or on their way to it: found exactly.
+  for (const double y : {0.3, -0.3, 2e3, -2e3}) {
+    const Vec3 p(0.05, y, -0.02);
+    std::vector<Vec3> dirs;
+    for (const Vec3& q : points) dirs.push_back(glm::normalize(y > 0 ? q - p : p - q));
+    const FittedApex fit = fit_pencil(points, dirs);
+    EXPECT_EQ(fit.converging, y < 0) << y;
+    EXPECT_NEAR(glm::length(fit.apex.p - p), 0.0, 1e-9 * std::abs(y)) << y;
+    EXPECT_LT(fit.error, 1e-12) << y;
+  }
+  // Parallel rays: an apex at infinity, or one so far that it is one.
+  const std::vector<Vec3> parallel(3, glm::normalize(Vec3(0.1, -1, 0.2)));
+  const FittedApex par = fit_pencil(points, parallel);
+  EXPECT_LT(par.error, 1e-12);
+  // A saddle-shaped pencil, all but parallel, as a gently rippled surface
+  // refracts the sun: curvatures kx and kz across the rays. The lines'
+  // nearest point fits it badly (it lies near the surface); the pencil's
+  // apex misses no ray by much more than the astigmatism, |kx - kz| / 2 over
+  // the pencil's half-width.
+  const double kx = 0.01, kz = -0.012;
+  std::vector<Vec3> saddle;
+  for (const Vec3& q : points) saddle.push_back(glm::normalize(Vec3(kx * q.x, -1.0, kz * q.z)));
+  const FittedApex lines = fit_virtual_apex(points, saddle), pencil = fit_pencil(points, saddle);
+  std::printf("saddle: lines' nearest point misses by %.3g, the pencil's apex by %.3g\n", lines.error, pencil.error);
+  EXPECT_LT(pencil.error, 0.5 * std::abs(kx - kz) * 1.5e-2);
+  EXPECT_LT(pencil.error, 0.2 * lines.error);  // measured: 1.5e-4 and 1.25e-3
+}
+
 // A small glass slab (or thin sheet) far under a point light, so every ray
 // meets it within 1e-4 rad of normal incidence: the floor below loses exactly
 // the slab's flux times 1 - (1 - R)^2 / (1 - R^2), all inner bounces summed.

@@ -3,6 +3,7 @@
 // focuses light as the true surface would, to a real point in front of it
 // (converging beams) and on past it. Checked against closed-form optics.
 #include "frustra/footprints.h"
+#include "frustra/gltf_loader.h"
 #include "frustra/renderer.h"
 #include "frustra/tracer.h"
 #include "support/scene_builder.h"
@@ -15,6 +16,7 @@
 #include <vector>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <mutex>
 #include <vector>
 
@@ -237,18 +239,14 @@ TEST(SmoothOptics, LightPastTheFocusSpreadsAsFromAPointSource) {
   EXPECT_LT(worst, 1e-2);
 }
 
-// Sunlight through a rippled water surface (ior 1.33) onto a floor 0.6 below:
-// the largest jump in the floor's irradiance between points 0.2 mm apart
-// along a line under the water, relative to the mean there. Flat,
-// neighbouring facets refract the sun into parallel beams that part or
-// overlap along their shared edges: seams of a sizeable part of it. Smooth
-// (the ripples' normals at the vertices), neighbours share their edges' rays.
-double largest_seam(bool smooth, double tolerance, int subdivision) {
+// Sunlight through a rippled water surface (ior 1.33), n x n cells over a
+// metre square, onto a floor 0.6 below; smooth, with the ripples' normals at
+// the vertices.
+Scene rippled_water(bool smooth, int n) {
   Scene s;
   const int floor = add_material(s, Spectrum(0.8));
   testing::add_quad(s, {-2, 0, -2}, {-2, 0, 2}, {2, 0, 2}, {2, 0, -2}, floor);
   const int water = solid_glass(s, 1.33);
-  const int n = 12;
   const double half = 0.5;
   auto height = [](double x, double z) {
     return 0.6 + 0.01 * std::sin(9.1 * x + 3.3 * z) + 0.008 * std::sin(-5.2 * x + 11.7 * z);
@@ -277,15 +275,33 @@ double largest_seam(bool smooth, double tolerance, int subdivision) {
     }
   add_directional_light(s, {0.3, -1.0, 0.2}, Spectrum(1.0));
   s.finalise();
+  return s;
+}
+
+LightTransport trace_water(const Scene& s, double tolerance, int subdivision) {
   TraceOptions o;
   o.tolerance = tolerance;
   o.max_fragment_subdivision = subdivision;
-  const LightTransport t = trace_lights(s, o);
+  LightTransport t = trace_lights(s, o);
   EXPECT_LT(t.ledger.total().rel_imbalance(), 1e-12);
+  return t;
+}
+
+// The largest jump in the floor's irradiance between points 0.2 mm apart
+// along a line under the water (clear of the floor's diagonal), relative to
+// the mean there. Flat, neighbouring facets refract the sun into parallel
+// beams that part or overlap along their shared edges: gaps and double light,
+// seams of the order of the irradiance itself at any mesh size. Smooth,
+// neighbours share their edges' rays, and what jumps is the irradiance of the
+// mesh itself: its interpolated normals bend at the edges (they are
+// continuous, their derivatives are not), so its jumps shrink with the cells.
+double largest_seam(bool smooth, int n, double tolerance, int subdivision) {
+  const Scene s = rippled_water(smooth, n);
+  const LightTransport t = trace_water(s, tolerance, subdivision);
   const FootprintIndex index(t.footprints, s.triangles);
-  std::vector<double> e;  // off the floor quad's diagonal
+  std::vector<double> e;
   for (int j = 0; j <= 1500; ++j) {
-    const Vec3 x(-0.05 + 0.3 * j / 1500.0, 0.0, 0.17);
+    const Vec3 x(-0.14 + 0.3 * j / 1500.0, 0.0, 0.17);
     e.push_back(index.irradiance(s, 0, x, true).x + index.irradiance(s, 1, x, true).x);
   }
   double mean = 0.0, jump = 0.0;
@@ -294,16 +310,89 @@ double largest_seam(bool smooth, double tolerance, int subdivision) {
   return jump / mean;
 }
 
-// Measured: flat 0.91; smooth 0.13 cut once (the default), 0.20 uncut. Not
-// yet: cut twice or more, seams come back (0.93): pieces of one fragment cut
-// deeper than their neighbours' do not share their rays.
+// Measured (jump / mean): flat 0.95, 1.89, 0.88 at 12, 24, 48 cells a side;
+// smooth 0.157, 0.085, 0.043 (0.022 at 96), the same to 1% uncut or cut three
+// times and from tolerance 1e-2 to 3e-4: the mesh's own jumps, first order in
+// the cell size.
 TEST(SmoothOptics, SmoothWaterCastsNoSeams) {
-  const double flat = largest_seam(false, 1e-3, 1);
-  const double uncut = largest_seam(true, 1e-3, 0), smooth = largest_seam(true, 1e-3, 1);
-  std::printf("largest jump: flat %.3f, smooth %.4f (uncut %.4f)\n", flat, smooth, uncut);
-  EXPECT_GT(flat, 0.5);
-  EXPECT_LT(smooth, 0.25 * flat);
-  EXPECT_LT(uncut, 0.25 * flat);
+  double previous = 0.0;
+  for (const int n : {12, 24, 48}) {
+    const double flat = largest_seam(false, n, 1e-3, 1), smooth = largest_seam(true, n, 1e-3, 1);
+    std::printf("%d cells a side: largest jump flat %.3f, smooth %.4f\n", n, flat, smooth);
+    EXPECT_GT(flat, 0.5);
+    EXPECT_LT(smooth, 0.2);
+    if (previous > 0.0) {
+      EXPECT_LT(smooth, 0.6 * previous);
+    }
+    previous = smooth;
+  }
+  // Neither the tolerance nor cutting changes them: nothing is left of the
+  // beams' own seams (cut more than once, pieces of a fragment once did not
+  // share their rays with their neighbours').
+  const double reference = largest_seam(true, 12, 1e-3, 1);
+  for (const auto& [tolerance, subdivision] : {std::pair{1e-2, 0}, std::pair{1e-3, 0}, std::pair{1e-3, 3},
+                                               std::pair{3e-4, 2}})
+    EXPECT_NEAR(largest_seam(true, 12, tolerance, subdivision), reference, 0.02 * reference)
+        << "tolerance " << tolerance << ", cut " << subdivision << " times";
+}
+
+// The irradiance every footprint gives its points, integrated over its
+// pieces, is the flux the ledger deposited: the camera sees the light the
+// light pass booked, wherever true rays moved it (their density) and
+// whichever map carried it (fan triangles of a curved beam's section).
+double shown_flux(const Scene& s, const LightTransport& t) {
+  // Dunavant's degree-5 rule on a triangle: weights and barycentrics.
+  const double a1 = 0.059715871789770, b1 = 0.470142064105115, a2 = 0.797426985353087, b2 = 0.101286507323456;
+  const double w0 = 0.225, w1 = 0.132394152788506, w2 = 0.125939180544827;
+  const std::array<std::pair<double, std::array<double, 3>>, 7> rule{{{w0, {1 / 3.0, 1 / 3.0, 1 / 3.0}},
+                                                                      {w1, {a1, b1, b1}}, {w1, {b1, a1, b1}},
+                                                                      {w1, {b1, b1, a1}}, {w2, {a2, b2, b2}},
+                                                                      {w2, {b2, a2, b2}}, {w2, {b2, b2, a2}}}};
+  double shown = 0.0;
+  for (const Footprint& f : t.footprints) {
+    const Vec3 n = glm::normalize(s.triangles[f.triangle].normal());
+    // Cut into four until a triangle is small beside its distance from the
+    // apex (where 1 / r^2 and a spot's falloff vary).
+    std::function<void(const Vec3&, const Vec3&, const Vec3&, int)> integrate = [&](const Vec3& a, const Vec3& b,
+                                                                                  const Vec3& c, int depth) {
+      const double size = std::max({glm::length(b - a), glm::length(c - b), glm::length(a - c)});
+      const double r = f.apex.at_infinity ? INFINITY : glm::length((a + b + c) / 3.0 - f.apex.p);
+      if (size > 0.02 * r && depth < 12) {
+        const Vec3 ab = 0.5 * (a + b), bc = 0.5 * (b + c), ca = 0.5 * (c + a);
+        for (const auto& [p, q, w] : {std::array<Vec3, 3>{a, ab, ca}, {ab, b, bc}, {ca, bc, c}, {ab, bc, ca}})
+          integrate(p, q, w, depth + 1);
+        return;
+      }
+      const double area = 0.5 * glm::length(glm::cross(b - a, c - a));
+      for (const auto& [w, l] : rule) shown += w * area * footprint_irradiance(s, f, a * l[0] + b * l[1] + c * l[2], n).x;
+    };
+    for (const PolygonView piece : f.pieces)
+      for (std::size_t j = 1; j + 1 < piece.v.size(); ++j) integrate(piece.v[0], piece.v[j], piece.v[j + 1], 0);
+  }
+  return shown;
+}
+
+TEST(SmoothOptics, FootprintsShowTheFluxTheyDeposit) {
+  for (const bool smooth : {false, true}) {
+    const Scene s = rippled_water(smooth, 24);
+    const LightTransport t = trace_water(s, 1e-3, 1);
+    const double shown = shown_flux(s, t), deposited = t.ledger.total().deposited.x;
+    std::printf("%s: footprints show %.9g W, the ledger deposited %.9g W\n", smooth ? "smooth" : "flat", shown,
+                deposited);
+    EXPECT_NEAR(shown, deposited, 1e-9 * deposited);
+  }
+  // Shipped scenes without attenuating media (whose deposits take the
+  // transmittance at each piece's centroid, to the tolerance). Spots to 1e-6:
+  // the quadrature's error where their falloff bends at its cone's edges.
+  for (const char* name : {"scenes/default.gltf", "scenes/mirror_corridor.gltf", "scenes/shadows_room.gltf",
+                           "refs/s1_plane_point.gltf", "refs/s2_glass_sphere.gltf", "refs/s3_mirror_shadow.gltf"}) {
+    const Scene s = load_gltf(testing::data_dir() + "/" + name);
+    const LightTransport t = trace_lights(s, {});
+    const double shown = shown_flux(s, t), deposited = t.ledger.total().deposited.x;
+    std::printf("%s: footprints show %.9g W, the ledger deposited %.9g W\n", name, shown, deposited);
+    const bool spot = std::any_of(s.lights.begin(), s.lights.end(), [](const Light& l) { return l.kind == LightKind::Spot; });
+    EXPECT_NEAR(shown, deposited, (spot ? 1e-6 : 1e-9) * deposited) << name;
+  }
 }
 
 }  // namespace

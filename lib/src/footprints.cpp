@@ -288,7 +288,7 @@ Spectrum footprint_irradiance(const Scene& scene, const Footprint& f, const Vec3
   // The cosine of the light's arrival to the shading normal, on the lit side.
   auto shaded = [&](const Vec3& travel) { return std::max(0.0, (f.front ? -1.0 : 1.0) * glm::dot(*shading, travel)); };
   if (f.apex.at_infinity)
-    return f.intensity * medium * (shading ? shaded(f.apex.p) : std::abs(glm::dot(unit_normal, f.apex.p)));
+    return f.intensity * medium * (f.density * (shading ? shaded(f.apex.p) : std::abs(glm::dot(unit_normal, f.apex.p))));
   const Vec3 d = x - f.apex.p;
   const double r2 = glm::dot(d, d);
   const double r = std::sqrt(r2);

@@ -116,13 +116,71 @@ double angle_between(const Vec3& u, const Vec3& d) {
   return std::asin(std::min(1.0, glm::length(glm::cross(u, d)))) + (glm::dot(u, d) < 0.0 ? kPi : 0.0);
 }
 
+
+// The largest angle by which the cone from `apex` (towards it when
+// converging) misses the rays.
+double misfit(const Apex& apex, bool converging, const std::vector<Vec3>& points, const std::vector<Vec3>& dirs) {
+  double error = 0.0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Vec3 cone = apex.at_infinity ? apex.p
+                                       : glm::normalize(converging ? apex.p - points[i] : points[i] - apex.p);
+    error = std::max(error, angle_between(cone, dirs[i]));
+  }
+  return error;
+}
+
 }  // namespace
 
 FittedApex fit_parallel(const std::vector<Vec3>& points, const std::vector<Vec3>& dirs) {
   Vec3 mean(0.0);
   for (const Vec3& d : dirs) mean += d;
   FittedApex fit{Apex::infinite(glm::normalize(mean))};
-  for (std::size_t i = 0; i < points.size(); ++i) fit.error = std::max(fit.error, angle_between(fit.apex.p, dirs[i]));
+  fit.error = misfit(fit.apex, false, points, dirs);
+  return fit;
+}
+
+FittedApex fit_pencil(const std::vector<Vec3>& points, const std::vector<Vec3>& dirs) {
+  // In a frame (e1, e2, m) about the mean direction m, with the points at
+  // (r_i, a_i) from their centroid c, a ray through the apex c + (P, P_m) has
+  // the tangents w_i = (r_i - P) / (a_i - P_m). With k = -1 / P_m and
+  // u = -k P that is w_i = u + k (r_i - a_i w_i): linear in (u, k), and k = 0
+  // is parallel light along m + u.
+  const std::size_t n = points.size();
+  Vec3 c(0.0), mean(0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    c += points[i];
+    mean += dirs[i];
+  }
+  c /= double(n);
+  const Vec3 m = glm::normalize(mean);
+  const Vec3 e1 = glm::normalize(std::abs(m.x) < 0.5 ? glm::cross(m, Vec3(1, 0, 0)) : glm::cross(m, Vec3(0, 1, 0)));
+  const Vec3 e2 = glm::cross(m, e1);
+  FittedApex fit{Apex::infinite(m), false, kPi};
+  std::vector<glm::dvec2> w(n), x(n);
+  glm::dvec2 w_mean(0.0), x_mean(0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double along = glm::dot(dirs[i], m);
+    if (!(along > 0.0)) return fit;  // a ray against the rest: no cone fits
+    const Vec3 q = points[i] - c;
+    w[i] = glm::dvec2(glm::dot(dirs[i], e1), glm::dot(dirs[i], e2)) / along;
+    x[i] = glm::dvec2(glm::dot(q, e1), glm::dot(q, e2)) - glm::dot(q, m) * w[i];
+    w_mean += w[i] / double(n);
+    x_mean += x[i] / double(n);
+  }
+  double sxx = 0.0, sxw = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    sxx += glm::dot(x[i] - x_mean, x[i] - x_mean);
+    sxw += glm::dot(x[i] - x_mean, w[i] - w_mean);
+  }
+  if (!(sxx > 0.0)) return fit;
+  const double k = sxw / sxx;
+  const glm::dvec2 u = w_mean - k * x_mean;
+  const Vec3 along = m + e1 * u.x + e2 * u.y;
+  // k > 0: the apex lies behind the points and the rays leave it.
+  fit.apex = k == 0.0 ? Apex::infinite(glm::normalize(along)) : Apex(c - along / k);
+  fit.converging = k < 0.0;
+  if (!std::isfinite(fit.apex.p.x + fit.apex.p.y + fit.apex.p.z)) return fit;
+  fit.error = misfit(fit.apex, fit.converging, points, dirs);
   return fit;
 }
 
@@ -146,8 +204,7 @@ FittedApex fit_virtual_apex(const std::vector<Vec3>& points, const std::vector<V
   double towards = 0.0;
   for (std::size_t i = 0; i < points.size(); ++i) towards += glm::dot(glm::normalize(p - points[i]), dirs[i]);
   fit.converging = towards > 0.0;
-  for (std::size_t i = 0; i < points.size(); ++i)
-    fit.error = std::max(fit.error, angle_between(glm::normalize(fit.converging ? p - points[i] : points[i] - p), dirs[i]));
+  fit.error = misfit(fit.apex, fit.converging, points, dirs);
   return fit;
 }
 

@@ -126,5 +126,11 @@ FittedApex fit_virtual_apex(const std::vector<Vec3>& points, const std::vector<V
 // rays are so nearly parallel that their lines' nearest point is rounding
 // noise.
 FittedApex fit_parallel(const std::vector<Vec3>& points, const std::vector<Vec3>& dirs);
+// The apex whose cone misses the rays by the least angles, in least squares
+// of the tangents seen along their mean direction: linear in its inverse
+// distance, so nearly parallel rays, which fit_virtual_apex puts anywhere
+// along them (often at the surface, where they are closest), fit a far apex
+// (or one at infinity) as they should. Exact for rays through one point.
+FittedApex fit_pencil(const std::vector<Vec3>& points, const std::vector<Vec3>& dirs);
 
 }  // namespace frustra

@@ -371,10 +371,12 @@ class LightPass {
     }
     parts.split_total = parts.total;
     const double escaped = parts.total;
-    for (Fragment& frag : split.fragments) {
+    const std::vector<int> fans = cut_along_fan(beam, split.fragments);
+    for (std::size_t i = 0; i < split.fragments.size(); ++i) {
+      Fragment& frag = split.fragments[i];
       const double m = measure(beam, frag.polygon);
       parts.split_total += m;
-      land_part(beam, frag, m, true, parts);
+      land_part(beam, frag, m, fans[i], parts);
     }
     // The true rays may move a beam's light between its fragments, and off
     // them onto its neighbours' (whose recuts take it in); where they take
@@ -389,15 +391,52 @@ class LightPass {
       for (std::size_t i = 0; i < split.fragments.size(); ++i) {
         Fragment& frag = split.fragments[i];
         if (landed[i].as_split) frag.polygon = std::move(*landed[i].as_split);
-        land_part(beam, frag, measure(beam, frag.polygon), false, parts);
+        land_part(beam, frag, measure(beam, frag.polygon), 0, parts);
       }
     }
     return parts;
   }
 
-  // Adds fragment `frag` (of measure m as split) to `parts` as it lands.
-  void land_part(const Beam& beam, Fragment& frag, double m, bool may_recut, PartFluxes& parts) const {
-    const Landing& at = parts.landings.emplace_back(land(beam, frag, may_recut));
+  // The partial fragments of a curved beam (see land) cut along the
+  // diagonals of its section's fan from corner 0 (the triangles on which its
+  // ray field is affine: ray_field.h), as the splitter cuts: exactly, with
+  // the pieces sharing their new vertices. Returns the fan triangle of each
+  // fragment (1 for all when nothing is cut).
+  static std::vector<int> cut_along_fan(const Beam& beam, std::vector<Fragment>& fragments) {
+    const std::size_t n = beam.corners.size();
+    if (!beam.curved || n <= 3) return std::vector<int>(fragments.size(), 1);
+    std::vector<Fragment> cut;
+    std::vector<int> fans;
+    for (Fragment& frag : fragments) {
+      if (frag.whole) {
+        cut.push_back(std::move(frag));
+        fans.push_back(1);
+        continue;
+      }
+      // Fan triangle j holds what lies on the positive side of the plane
+      // through the apex, corner j + 1 and corner 0, of what is left.
+      ConvexPolygon rest = std::move(frag.polygon);
+      for (std::size_t j = 1; j + 1 < n && !rest.empty(); ++j) {
+        ConvexPolygon piece, beyond;
+        if (j + 2 < n) split(rest, PointPlane{beam.apex, beam.corners[j + 1], beam.corners[0]}, &piece, &beyond);
+        else piece = std::move(rest);
+        normalise_against(piece, beam.apex);
+        if (!piece.empty()) {
+          Fragment& p = cut.emplace_back(frag);
+          p.polygon = std::move(piece);
+          fans.push_back(int(j));
+        }
+        rest = std::move(beyond);
+      }
+    }
+    fragments = std::move(cut);
+    return fans;
+  }
+
+  // Adds fragment `frag` (of measure m as split) to `parts` as it lands (see
+  // land; `fan` 0: as its apex has it).
+  void land_part(const Beam& beam, Fragment& frag, double m, int fan, PartFluxes& parts) const {
+    const Landing& at = parts.landings.emplace_back(land(beam, frag, fan));
     if (at.recut) m = measure(beam, frag.polygon) * at.density;
     parts.fragments.push_back(beam.intensity * m);
     parts.total += m;
@@ -541,8 +580,10 @@ class LightPass {
   // carrying the flux the true rays bring it. Where something in front took
   // part of a fragment, the split's shadow lines are the apex's: the fragment
   // stays as it is, unless a smooth surface bent the beam's rays (its fit may
-  // be far from them; see `carried`). Without `may_recut`, the apex's landing.
-  Landing land(const Beam& beam, Fragment& frag, bool may_recut) const {
+  // be far from them): then it is carried to where its true rays take it, by
+  // the affine map of fan triangle `fan` of the section (corners 0, fan,
+  // fan + 1; see cut_along_fan). `fan` 0: the apex's landing.
+  Landing land(const Beam& beam, Fragment& frag, int fan) const {
     Landing at;
     if (beam.rays.empty()) return at;
     const Triangle& tri = scene_.triangles[frag.triangle];
@@ -552,27 +593,32 @@ class LightPass {
     std::optional<ConvexPolygon> truth = ray_hits(section, beam.rays, tri.v[0], n);
     if (!cone) return at;
     at.frame = std::move(cone);
-    // A partial fragment of a curved beam (see Beam::curved) is carried over
-    // to where the true rays take it, when the map is affine (a triangular
-    // beam); any other keeps the apex's landing.
-    const bool carried = !frag.whole && beam.curved && section.v.size() == 3;
-    if (!may_recut || (!frag.whole && !carried) || !truth) return at;
+    const bool carried = !frag.whole && beam.curved;
+    if (fan == 0 || (!frag.whole && !carried) || !truth) return at;
+    // What is carried maps by a fan triangle only (the map is affine on it).
+    const ConvexPolygon from = carried ? ConvexPolygon{{at.frame->v[0], at.frame->v[fan], at.frame->v[fan + 1]}}
+                                       : *at.frame;
+    const ConvexPolygon to = carried ? ConvexPolygon{{truth->v[0], truth->v[fan], truth->v[fan + 1]}} : *truth;
     // Where the true rays cross a focus (or a focal line) before the plane and
     // the apex's do not, their hits wind the other way: the light lands on
     // them all the same, the pencil turned over.
     const double winding = glm::dot(vector_area(*truth), n) * glm::dot(vector_area(*at.frame), n);
-    if (!(winding != 0.0)) return at;
+    const double map_winding = glm::dot(vector_area(to), n) * glm::dot(vector_area(from), n);
+    if (!(winding != 0.0) || !(map_winding != 0.0)) return at;
     const bool crossed = winding < 0.0;
     ConvexPolygon recut;
     if (carried) {
       // The fragment's image under the affine map of the apex's hits onto the
       // true ones, on the triangle.
-      const Triangle from{{at.frame->v[0], at.frame->v[1], at.frame->v[2]}};
+      const Triangle map{{from.v[0], from.v[1], from.v[2]}};
       for (const Vec3& x : frag.polygon.v) {
-        const Vec3 b = from.barycentric(x);
-        recut.v.push_back(truth->v[0] * b[0] + truth->v[1] * b[1] + truth->v[2] * b[2]);
+        const Vec3 b = map.barycentric(x);
+        recut.v.push_back(to.v[0] * b[0] + to.v[1] * b[1] + to.v[2] * b[2]);
       }
-      orient_positive(recut, beam.apex);
+      // The image winds as the fragment does unless the map turns it over
+      // (judged on the map, not on the image's first corner: a vertex of the
+      // fragment's on an edge of it may map a rounding step off that edge).
+      if (map_winding < 0.0) std::reverse(recut.v.begin(), recut.v.end());
       ConvexPolygon on{{tri.v[0], tri.v[1], tri.v[2]}};
       orient_positive(on, beam.apex);
       for (std::size_t k = 0; k < 3 && !recut.empty(); ++k)
@@ -594,9 +640,10 @@ class LightPass {
       at.recut = true;
       return at;
     }
-    // The apex's rays through the section cover its hits `cone`; the true
-    // rays cover `truth`: so much denser (or sparser) is their light.
-    const double m_cone = measure(beam, *at.frame), m_true = measure(beam, *truth);
+    // The apex's rays through the section (or its fan triangle) cover its
+    // hits `from`; the true rays cover `to`: so much denser (or sparser) is
+    // their light.
+    const double m_cone = measure(beam, from), m_true = measure(beam, to);
     if (!(m_cone > 0.0) || !(m_true > 0.0)) return at;
     at.as_split = std::move(frag.polygon);
     frag.polygon = std::move(recut);
@@ -636,7 +683,13 @@ class LightPass {
 
   void draft_footprint(const FragmentHit& hit, ConvexPolygon&& piece, SplitSink& sink) const {
     std::vector<FootprintDraft>& drafts = sink.drafts;
-    if (drafts.empty() || drafts.back().record.triangle != hit.triangle || drafts.back().record.front != hit.front) {
+    // A beam with true rays shows the light it booked: their density, times the
+    // partition's scale, which hands on what the true rays took off the
+    // split's fragments (see partition_scale). Pieces carried by different
+    // maps (see land) differ in density.
+    const double density = hit.beam.rays.empty() ? 1.0 : hit.scale;
+    if (drafts.empty() || drafts.back().record.triangle != hit.triangle || drafts.back().record.front != hit.front ||
+        drafts.back().record.density != density) {
       const Beam& beam = hit.beam;
       FootprintDraft& d = drafts.emplace_back();
       Footprint& f = d.record;
@@ -644,7 +697,7 @@ class LightPass {
       f.light = beam.light;
       f.front = hit.front;
       f.apex = beam.apex;
-      f.density = hit.at.density;
+      f.density = density;
       f.intensity = beam.intensity;
       f.axis = beam.axis;
       f.converging = beam.converging;
@@ -795,15 +848,18 @@ class LightPass {
   }
 
   // The apex fitted to a child's true rays `dirs` at the corners `points` of
-  // its section: their lines' nearest point, or on a smooth triangle (whose
-  // rays may be all but parallel: a flat patch of a smooth mesh, the wrong-side
-  // rule's geometric normal) their mean direction where they are parallel to
-  // the tolerance and that fits them better, or the point is not finite. (Not
-  // wherever it fits better: an astigmatic pencil fits no point well, and made
-  // parallel it would lose its spread, its light landing on a spot.)
+  // its section: their lines' nearest point on a flat triangle (the rays of
+  // one apex refracted: nearly concurrent). On a smooth triangle, whose rays
+  // may be all but parallel (a gently curved patch, the wrong-side rule's
+  // geometric normal), whichever of that point and fit_pencil's apex misses
+  // them least, or their mean direction where they are parallel to the
+  // tolerance and that fits better still. (The lines' nearest point of nearly
+  // parallel rays is often at the surface: their light spread thin.)
   FittedApex fit_rays(const FragmentHit& hit, const std::vector<Vec3>& points, const std::vector<Vec3>& dirs) const {
-    const FittedApex fit = fit_virtual_apex(points, dirs);
+    FittedApex fit = fit_virtual_apex(points, dirs);
     if (!hit.smooth()) return fit;
+    const FittedApex pencil = fit_pencil(points, dirs);
+    if (!(fit.error <= pencil.error)) fit = pencil;
     const FittedApex parallel = fit_parallel(points, dirs);
     const bool finite = std::isfinite(fit.apex.p.x + fit.apex.p.y + fit.apex.p.z);
     return !finite || (parallel.error < fit.error && parallel.error <= options_.tolerance) ? parallel : fit;

@@ -41,8 +41,11 @@ struct FRUSTRA_API Footprint {
   std::optional<Vec3> axis;           // the spot falloff's axis in the beam's frame
   // For a beam with true rays (ray_field.h), the pieces and the section are
   // where those rays land, and the irradiance is the apex's times this: the
-  // area the apex's rays cut out of the triangle's plane over the area the
-  // true rays cut out of it. 1 otherwise.
+  // area the apex's rays cut out of the triangle's plane (of the section, or
+  // of the fan triangle that carried the pieces) over the area the true rays
+  // cut out of it, times the share of the beam's light the partition handed
+  // the fragments the true rays left (so that the pieces show the flux booked
+  // for them). 1 otherwise.
   double density = 1.0;
   // Inside an attenuating medium: where the beam entered it (null outside
   // one), and the medium's extinction, so that Beer-Lambert is applied
