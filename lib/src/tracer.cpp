@@ -158,6 +158,16 @@ void clean_section(ConvexPolygon& section, const Apex& apex) {
 // fragments lands as its fitted apex has it (see LightPass::measure_parts).
 constexpr double kRecutMinShare = 0.5;
 
+// On a smooth triangle a child's apex is fit_pencil's rather than its rays'
+// lines' nearest point only where it misses them by less than this fraction
+// of the angle: where the lines' point fails outright (nearly parallel
+// pencils, whose lines come closest anywhere, often at the surface: pinholes
+// on a smooth pool's floor). Where both fit about as well (the strongly
+// focused pencils inside a glass ball) the lines' point is where the rays
+// come closest, and their landing follows it better: with 1 or 2 here, the
+// default scene's caustic was speckled with misplaced pieces.
+constexpr double kPencilMargin = 4.0;
+
 
 // Mirror image of p in the plane through `o` with normal n.
 Vec3 reflect_point(const Vec3& p, const Vec3& o, const Vec3& n) {
@@ -851,15 +861,14 @@ class LightPass {
   // its section: their lines' nearest point on a flat triangle (the rays of
   // one apex refracted: nearly concurrent). On a smooth triangle, whose rays
   // may be all but parallel (a gently curved patch, the wrong-side rule's
-  // geometric normal), whichever of that point and fit_pencil's apex misses
-  // them least, or their mean direction where they are parallel to the
-  // tolerance and that fits better still. (The lines' nearest point of nearly
-  // parallel rays is often at the surface: their light spread thin.)
+  // geometric normal), fit_pencil's apex where it fits far better (see
+  // kPencilMargin), or their mean direction where they are parallel to the
+  // tolerance and that fits better still.
   FittedApex fit_rays(const FragmentHit& hit, const std::vector<Vec3>& points, const std::vector<Vec3>& dirs) const {
     FittedApex fit = fit_virtual_apex(points, dirs);
     if (!hit.smooth()) return fit;
     const FittedApex pencil = fit_pencil(points, dirs);
-    if (!(fit.error <= pencil.error)) fit = pencil;
+    if (pencil.error * kPencilMargin < fit.error) fit = pencil;
     const FittedApex parallel = fit_parallel(points, dirs);
     const bool finite = std::isfinite(fit.apex.p.x + fit.apex.p.y + fit.apex.p.z);
     return !finite || (parallel.error < fit.error && parallel.error <= options_.tolerance) ? parallel : fit;
