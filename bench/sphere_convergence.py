@@ -5,6 +5,7 @@ sphere's normals at the vertices), rendered by frustra and compared with
 Mitsuba's image of the true sphere (bench/true_sphere_ref.py).
 
     bench/sphere_convergence.py FRUSTRA_RENDER REF_DIR [--levels 2 3 4 5] [--threads 2]
+                                [--smooth-only] [-- FRUSTRA_OPTIONS...]
 
 Prints a table: faces, shading, beams, light-pass and total seconds, relative
 RMSE and bias against the reference over its mask, and the RMSE with the
@@ -93,7 +94,10 @@ def main():
     ap.add_argument("refs")
     ap.add_argument("--levels", type=int, nargs="+", default=[2, 3, 4, 5])
     ap.add_argument("--threads", type=int, default=2)
-    args = ap.parse_args()
+    ap.add_argument("--smooth-only", action="store_true", help="skip the flat meshes")
+    argv = sys.argv[1:]
+    options = argv[argv.index("--") + 1:] if "--" in argv else []  # for frustra-render, e.g. --min-flux 1e-9
+    args = ap.parse_args(argv[:len(argv) - len(options) - (1 if options or "--" in argv else 0)])
     ref = lsde_io.read_exr(os.path.join(args.refs, "s2_true_sphere.exr"))
     mask = lsde_io.read_png_gray(os.path.join(args.refs, "s2_true_sphere_mask.png")) > 127
     noise = json.load(open(os.path.join(args.refs, "s2_true_sphere.json")))["est_noise_rel_rmse"]
@@ -103,13 +107,13 @@ def main():
     print("|---|---|---|---|---|---|---|---|")
     with tempfile.TemporaryDirectory() as tmp:
         for levels in args.levels:
-            for smooth in (False, True):
+            for smooth in (True,) if args.smooth_only else (False, True):
                 gltf = os.path.join(tmp, "s.gltf")
                 faces = variant(src, levels, smooth, gltf)
                 exr, led = os.path.join(tmp, "s.exr"), os.path.join(tmp, "s.json")
                 start = time.monotonic()
                 subprocess.run([args.frustra, gltf, "-o", exr, "-q", "-w", "320", "-t", str(args.threads),
-                                "--ledger-json", led], check=True)
+                                "--ledger-json", led] + options, check=True)
                 wall = time.monotonic() - start
                 img = lsde_io.read_exr(exr)
                 d = json.load(open(led))
