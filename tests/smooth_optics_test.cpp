@@ -120,8 +120,9 @@ TEST(SmoothOptics, BallLensFocusesAtItsParaxialFocus) {
 // A glass rod (a smooth cylinder of radius R along z) under parallel light
 // across its axis focuses it to a line, paraxially at n R / (2 (n - 1)) from
 // the axis, as the ball does in its plane.
-TEST(SmoothOptics, GlassRodFocusesToALine) {
-  Scene s;
+// The rod: 256 sides of radius 1 about the z axis, |z| <= 1, ior 1.5, the
+// cylinder's normals at its vertices, flat ends.
+void add_glass_rod(Scene& s) {
   const int glass = solid_glass(s, 1.5);
   const int around = 256;
   const double half = 1.0;
@@ -142,6 +143,12 @@ TEST(SmoothOptics, GlassRodFocusesToALine) {
     testing::add_outward(s, at(k, half), at(k + 1, half), Vec3(0, 0, half), Vec3(0, 0, 0), glass);
   }
   for (const Triangle& t : s.triangles) ASSERT_GT(glm::dot(t.normal(), t.v[0] + t.v[1] + t.v[2]), 0.0);
+}
+
+TEST(SmoothOptics, GlassRodFocusesToALine) {
+  Scene s;
+  add_glass_rod(s);
+  const double half = 1.0;
   add_directional_light(s, {0, -1, 0}, Spectrum(1.0));
   TraceStats stats;
   // Away from the ends, where the rod is a cylinder.
@@ -157,6 +164,41 @@ TEST(SmoothOptics, GlassRodFocusesToALine) {
       if (p.rays[k].x != 0.0) crossings.emplace_back(p.h, p.corners[k].y - p.corners[k].x * p.rays[k].y / p.rays[k].x);
   }
   EXPECT_NEAR(paraxial(crossings), -1.5, 1e-3);
+}
+
+// Past the rod's focal line the light spreads across the axis only, as from
+// a line: on a screen at distance z from the axis, near the middle of the
+// rod's shadow, E = E0 T^2 f / (z - f) with f = n R / (2 (n - 1)) = 1.5 R
+// (a ball or rod lens's principal planes pass through its centre) and T the
+// transmittance at normal incidence, 0.96. The beams that carry it have gone
+// past foci fitted to pencils that meet in no point (a line, not a point, is
+// their focus). Measured 2.4e-3 (the mesh and the aberration near the axis).
+TEST(SmoothOptics, LightPastTheRodsFocalLineSpreadsAsFromALine) {
+  Scene s;
+  add_glass_rod(s);
+  const double z = 4.5, f = 1.5;
+  const int screen = add_material(s, Spectrum(0.8));
+  testing::add_quad(s, {-3, -z, -3}, {-3, -z, 3}, {3, -z, 3}, {3, -z, -3}, screen);
+  add_directional_light(s, {0, -1, 0}, Spectrum(1.0));
+  s.finalise();
+  const LightTransport t = trace_lights(s, {});
+  EXPECT_LT(t.ledger.total().rel_imbalance(), 1e-12);
+  EXPECT_GT(t.stats.past_focus, 0u);
+  const FootprintIndex index(t.footprints, s.triangles);
+  const int first = int(s.triangles.size()) - 2;
+  const double want = 0.96 * 0.96 * f / (z - f);
+  double worst = 0.0;
+  // (Off x = 0, the line of the rod's lowest vertices, where the two
+  // halves' light meets: a sample exactly on it reads the rounding of the
+  // pieces' constructed edges.)
+  for (int i = -4; i < 4; ++i)
+    for (int k = -4; k <= 4; ++k) {
+      const Vec3 x(0.0025 + 0.005 * i, -z, 0.1 * k);
+      const double got = index.irradiance(s, first, x, true).x + index.irradiance(s, first + 1, x, true).x;
+      worst = std::max(worst, std::abs(got / want - 1.0));
+    }
+  std::printf("past the focal line: worst relative error %.2e\n", worst);
+  EXPECT_LT(worst, 1e-2);
 }
 
 // A smooth paraboloid mirror y = r^2 / (4 f) over the square |x|, |z| <= 1

@@ -36,12 +36,16 @@ std::optional<ConvexPolygon> ray_hits(const ConvexPolygon& origins, const Apex& 
 }
 
 Vec3 interpolate_ray(const ConvexPolygon& frame, std::span<const Vec3> dirs, const Vec3& x) {
+  return glm::normalize(interpolate(frame, dirs, x));
+}
+
+Vec3 interpolate(const ConvexPolygon& frame, std::span<const Vec3> values, const Vec3& x) {
   // The fan triangle whose smallest barycentric coordinate of x is largest:
   // the one that holds x, or for a point just outside (rounding) the nearest.
   // The field is continuous across the fan's diagonals, so near one either
   // choice gives the same ray to rounding: a construction, not a decision.
   double best = -INFINITY;
-  Vec3 d = dirs[0];
+  Vec3 d = values[0];
   for (std::size_t j = 1; j + 1 < frame.v.size(); ++j) {
     const Vec3 &a = frame.v[0], &b = frame.v[j], &c = frame.v[j + 1];
     const Vec3 n = glm::cross(b - a, c - a);
@@ -53,9 +57,9 @@ Vec3 interpolate_ray(const ConvexPolygon& frame, std::span<const Vec3> dirs, con
     const double worst = std::min({wa, wb, wc});
     if (worst <= best) continue;
     best = worst;
-    d = dirs[0] * wa + dirs[j] * wb + dirs[j + 1] * wc;
+    d = values[0] * wa + values[j] * wb + values[j + 1] * wc;
   }
-  return glm::normalize(d);
+  return d;
 }
 
 }  // namespace frustra

@@ -36,4 +36,8 @@ std::optional<ConvexPolygon> ray_hits(const ConvexPolygon& origins, const Apex& 
 // On an edge of the frame it depends on that edge's two rays only.
 Vec3 interpolate_ray(const ConvexPolygon& frame, std::span<const Vec3> dirs, const Vec3& x);
 
+// The same interpolation of any values at the frame's vertices (points, say),
+// not normalised.
+Vec3 interpolate(const ConvexPolygon& frame, std::span<const Vec3> values, const Vec3& x);
+
 }  // namespace frustra

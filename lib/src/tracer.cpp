@@ -87,6 +87,10 @@ std::vector<Beam> quarter(const Beam& beam) {
       c.rays.clear();
       for (const Vec3& q : c.corners) c.rays.push_back(interpolate_ray(section, beam.rays, q));
     }
+    if (!beam.ray_origins.empty()) {
+      c.ray_origins.clear();
+      for (const Vec3& q : c.corners) c.ray_origins.push_back(interpolate(section, beam.ray_origins, q));
+    }
     c.subdivision = beam.subdivision + 1;
     if (whole > 0.0) {
       const double part = beam_measure(c.base(), c.apex) / whole;
@@ -506,10 +510,18 @@ class LightPass {
     child.converging = false;
     child.near.reset();
     child.corners = std::move(section.v);
+    // Each corner's true ray is the one through its mirror image, where it
+    // left the piece (a line through the focus only where the focus is
+    // perfect: an astigmatic pencil's rays pass beside it).
     child.rays.clear();
+    child.ray_origins.clear();
     if (!beam.rays.empty()) {
       const ConvexPolygon frame = beam.base();
-      for (const Vec3& q : child.corners) child.rays.push_back(interpolate_ray(frame, beam.rays, 2.0 * focus - q));
+      const ConvexPolygon origins = beam.ray_base();
+      for (const Vec3& q : child.corners) {
+        child.rays.push_back(interpolate_ray(frame, beam.rays, 2.0 * focus - q));
+        child.ray_origins.push_back(interpolate(frame, origins.v, 2.0 * focus - q));
+      }
     }
     if (beam.axis) child.axis = -*beam.axis;  // w from the apex now runs with the light
     const double m = measure(child, child.base()), whole = measure(beam, beam.base());
@@ -600,7 +612,7 @@ class LightPass {
     const Vec3 n = tri.normal();
     const ConvexPolygon section = beam.base();
     std::optional<ConvexPolygon> cone = ray_hits(section, beam.apex, beam.converging, tri.v[0], n);
-    std::optional<ConvexPolygon> truth = ray_hits(section, beam.rays, tri.v[0], n);
+    std::optional<ConvexPolygon> truth = ray_hits(beam.ray_base(), beam.rays, tri.v[0], n);
     if (!cone) return at;
     at.frame = std::move(cone);
     const bool carried = !frag.whole && beam.curved;

@@ -34,6 +34,11 @@ struct FRUSTRA_API Beam {
   // a fitted one (refracted beams and what they become; see ray_field.h);
   // empty when every ray of the beam comes from the apex.
   std::vector<Vec3> rays;
+  // Where those rays pass, per corner, when not through the corner itself:
+  // past a focus (BeamKind::PastFocus) the corners are the mirror image, in
+  // the focus, of where the rays were known, and the true rays do not pass
+  // through the focus unless it is a perfect one. Empty: the corners.
+  std::vector<Vec3> ray_origins;
   // Whether a smooth surface bent those rays on the way (the beam or one it
   // came from left a smooth triangle): its fitted apex may then be far from
   // them, and where its light lands is taken from them wherever it can be
@@ -99,6 +104,8 @@ struct FRUSTRA_API Beam {
   }
   // The polygon spanned by the corners: every direction of the beam crosses it.
   ConvexPolygon base() const { return {corners}; }
+  // The points the true rays pass through, corner by corner (see ray_origins).
+  ConvexPolygon ray_base() const { return {ray_origins.empty() ? corners : ray_origins}; }
   // The direction (not normalised) in which the light travels at x, as its
   // apex has it (a fitted apex's rays differ from the true ones: see rays).
   Vec3 travel(const Vec3& x) const { return apex.light_at(x, converging); }
