@@ -163,15 +163,14 @@ void clean_section(ConvexPolygon& section, const Apex& apex) {
 constexpr double kRecutMinShare = 0.5;
 
 // On a smooth triangle a child's apex is fit_pencil's rather than its rays'
-// lines' nearest point only where it misses them by less than this fraction
-// of the angle: where the lines' point fails outright (nearly parallel
+// lines' nearest point only where it misses them by less than 1 / this of
+// that point's angle: where the lines' point fails outright (nearly parallel
 // pencils, whose lines come closest anywhere, often at the surface: pinholes
 // on a smooth pool's floor). Where both fit about as well (the strongly
 // focused pencils inside a glass ball) the lines' point is where the rays
 // come closest, and their landing follows it better: with 1 or 2 here, the
 // default scene's caustic was speckled with misplaced pieces.
 constexpr double kPencilMargin = 4.0;
-
 
 // Mirror image of p in the plane through `o` with normal n.
 Vec3 reflect_point(const Vec3& p, const Vec3& o, const Vec3& n) {
