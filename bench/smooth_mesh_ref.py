@@ -17,7 +17,6 @@ bench/vs_mitsuba.sh sets up.
 """
 import argparse
 import json
-import math
 import os
 import subprocess
 import sys
@@ -31,7 +30,7 @@ sys.path.insert(0, os.path.join(SHARED, "tools"))
 sys.path.insert(0, HERE)
 import lsde_io  # noqa: E402
 import mitsuba_ref  # noqa: E402
-from sphere_convergence import variant  # noqa: E402
+from sphere_convergence import errors, frustra_options, variant  # noqa: E402
 
 
 def main():
@@ -42,9 +41,8 @@ def main():
     ap.add_argument("--spp", type=int, default=20096, help="Mitsuba's total samples per pixel")
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--frustra-only", action="store_true", help="keep OUT_DIR's Mitsuba image, render frustra's")
-    argv = sys.argv[1:]
-    options = argv[argv.index("--") + 1:] if "--" in argv else []  # for frustra-render
-    args = ap.parse_args(argv[:argv.index("--")] if "--" in argv else argv)
+    own_args, options = frustra_options(sys.argv[1:])
+    args = ap.parse_args(own_args)
     os.makedirs(args.out, exist_ok=True)
     gltf = os.path.join(args.out, "s2_smooth_mesh.gltf")
     faces = variant(os.path.join(SHARED, "refs", "s2_glass_sphere.gltf"), args.levels, True, gltf)
@@ -89,12 +87,7 @@ def main():
     subprocess.run([args.frustra, gltf, "-o", exr, "-q", "-w", str(ref.shape[1]), "-t", str(args.threads)] + options,
                    check=True)
     frustra_s = time.monotonic() - start
-    img = lsde_io.read_exr(exr)
-    a, b = img[mask].astype(np.float64), ref[mask].astype(np.float64)
-    mu = b.mean()
-    rmse = float(np.sqrt(((a - b) ** 2).mean()) / mu)
-    bias = float((a.mean() - mu) / mu)
-    own = math.sqrt(max(0.0, rmse * rmse - noise * noise))
+    rmse, bias, own = errors(lsde_io.read_exr(exr), ref, mask, noise)
     print("%d faces, smooth: Mitsuba %d spp in %.1f s, its own noise %.4f" % (faces, meta["spp"], mitsuba_s, noise))
     print("frustra in %.1f s: rel RMSE %.4f (%.2f x Mitsuba's noise; %.4f with it taken out), bias %+.5f" % (
         frustra_s, rmse, rmse / noise, own, bias))

@@ -88,6 +88,24 @@ def variant(src, levels, smooth, out):
     return len(f)
 
 
+def frustra_options(argv):
+    """The script's own arguments, and those after `--` (for frustra-render)."""
+    if "--" not in argv:
+        return argv, []
+    i = argv.index("--")
+    return argv[:i], argv[i + 1:]
+
+
+def errors(img, ref, mask, noise):
+    """Relative RMSE and bias of img against ref over the mask, and the RMSE
+    with the reference's own noise taken out in quadrature."""
+    a, b = img[mask].astype(np.float64), ref[mask].astype(np.float64)
+    mu = b.mean()
+    rmse = float(np.sqrt(((a - b) ** 2).mean()) / mu)
+    bias = float((a.mean() - mu) / mu)
+    return rmse, bias, math.sqrt(max(0.0, rmse * rmse - noise * noise))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("frustra")
@@ -95,9 +113,8 @@ def main():
     ap.add_argument("--levels", type=int, nargs="+", default=[2, 3, 4, 5])
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--smooth-only", action="store_true", help="skip the flat meshes")
-    argv = sys.argv[1:]
-    options = argv[argv.index("--") + 1:] if "--" in argv else []  # for frustra-render, e.g. --min-flux 1e-9
-    args = ap.parse_args(argv[:len(argv) - len(options) - (1 if options or "--" in argv else 0)])
+    own_args, options = frustra_options(sys.argv[1:])  # options e.g. --min-flux 1e-9
+    args = ap.parse_args(own_args)
     ref = lsde_io.read_exr(os.path.join(args.refs, "s2_true_sphere.exr"))
     mask = lsde_io.read_png_gray(os.path.join(args.refs, "s2_true_sphere_mask.png")) > 127
     noise = json.load(open(os.path.join(args.refs, "s2_true_sphere.json")))["est_noise_rel_rmse"]
@@ -115,13 +132,8 @@ def main():
                 subprocess.run([args.frustra, gltf, "-o", exr, "-q", "-w", "320", "-t", str(args.threads),
                                 "--ledger-json", led] + options, check=True)
                 wall = time.monotonic() - start
-                img = lsde_io.read_exr(exr)
                 d = json.load(open(led))
-                a, b = img[mask].astype(np.float64), ref[mask].astype(np.float64)
-                mu = b.mean()
-                rmse = float(np.sqrt(((a - b) ** 2).mean()) / mu)
-                bias = float((a.mean() - mu) / mu)
-                own = math.sqrt(max(0.0, rmse * rmse - noise * noise))
+                rmse, bias, own = errors(lsde_io.read_exr(exr), ref, mask, noise)
                 print("| %d | %s | %d | %.2f | %.2f | %.4f | %.4f | %+.5f |" % (
                     faces, "smooth" if smooth else "flat", d["beams"]["split"], d["beams"]["seconds"],
                     wall, rmse, own, bias))

@@ -25,16 +25,6 @@ Beam make_beam(const Light& light, int light_index, std::vector<Vec3> corners) {
   return b;
 }
 
-// An orthonormal frame around unit axis a (Duff et al. 2017, "Building an
-// Orthonormal Basis, Revisited").
-void frame(const Vec3& a, Vec3& u, Vec3& v) {
-  const double s = std::copysign(1.0, a.z);
-  const double p = -1.0 / (s + a.z);
-  const double q = a.x * a.y * p;
-  u = {1.0 + s * a.x * a.x * p, s * q, -s * a.x};
-  v = {q, s + a.y * a.y * p, -a.y};
-}
-
 // Gauss-Legendre nodes and weights on [-1, 1], by Newton's iteration on P_n.
 template <int N>
 struct GaussLegendre {
@@ -95,7 +85,7 @@ double spot_integral(const Light& light, const Vec3& a, const ConvexPolygon& who
   static const GaussLegendre<20> gl;
   const SpotProfile prof(light);
   Vec3 fu, fv;
-  frame(a, fu, fv);
+  orthonormal_frame(a, fu, fv);
   PointPlane hemisphere{apex, apex + fu, apex + fv};
   if (glm::dot(glm::cross(fu, fv), a) < 0.0) hemisphere = hemisphere.flipped();
   const ConvexPolygon poly = clip(whole, hemisphere);
@@ -169,7 +159,7 @@ constexpr double kDirectionalMargin = 1e-9;
 
 Beam directional_beam(const Light& light, int light_index, const Bounds3& scene_bounds) {
   Vec3 u, v;
-  frame(light.direction, u, v);
+  orthonormal_frame(light.direction, u, v);
   const double size = glm::length(scene_bounds.hi - scene_bounds.lo) +
                       glm::length(glm::max(glm::abs(scene_bounds.lo), glm::abs(scene_bounds.hi)));
   const double margin = kDirectionalMargin * std::max(size, 1.0);
@@ -208,7 +198,7 @@ std::vector<Beam> primary_beams(const Light& light, int light_index, const Bound
   const Vec3& o = light.position;
   if (light.kind == LightKind::Spot && light.outer_cone < kMaxFanCone) {
     Vec3 u, v;
-    frame(light.direction, u, v);
+    orthonormal_frame(light.direction, u, v);
     // Rim of a polygon circumscribing the outer cone's circle.
     const double beta = std::atan(std::tan(light.outer_cone) / std::cos(kPi / kFanBeams));
     std::vector<Vec3> rim(kFanBeams);

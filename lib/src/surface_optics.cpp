@@ -116,7 +116,6 @@ double angle_between(const Vec3& u, const Vec3& d) {
   return std::asin(std::min(1.0, glm::length(glm::cross(u, d)))) + (glm::dot(u, d) < 0.0 ? kPi : 0.0);
 }
 
-
 // The largest angle by which the cone from `apex` (towards it when
 // converging) misses the rays.
 double misfit(const Apex& apex, bool converging, const std::vector<Vec3>& points, const std::vector<Vec3>& dirs) {
@@ -153,8 +152,8 @@ FittedApex fit_pencil(const std::vector<Vec3>& points, const std::vector<Vec3>& 
   }
   c /= double(n);
   const Vec3 m = glm::normalize(mean);
-  const Vec3 e1 = glm::normalize(std::abs(m.x) < 0.5 ? glm::cross(m, Vec3(1, 0, 0)) : glm::cross(m, Vec3(0, 1, 0)));
-  const Vec3 e2 = glm::cross(m, e1);
+  Vec3 e1, e2;
+  orthonormal_frame(m, e1, e2);
   FittedApex fit{Apex::infinite(m), false, kPi};
   std::vector<glm::dvec2> w(n), x(n);
   glm::dvec2 w_mean(0.0), x_mean(0.0);

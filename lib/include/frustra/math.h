@@ -7,6 +7,7 @@
 #include <glm/geometric.hpp>
 #include <glm/mat4x4.hpp>
 
+#include <cmath>
 #include <numbers>
 
 namespace frustra {
@@ -23,6 +24,16 @@ inline bool lex_less(const Vec3& a, const Vec3& b) {
   if (a.x != b.x) return a.x < b.x;
   if (a.y != b.y) return a.y < b.y;
   return a.z < b.z;
+}
+
+// An orthonormal frame (u, v) around unit axis a (Duff et al. 2017, "Building
+// an Orthonormal Basis, Revisited").
+inline void orthonormal_frame(const Vec3& a, Vec3& u, Vec3& v) {
+  const double s = std::copysign(1.0, a.z);
+  const double p = -1.0 / (s + a.z);
+  const double q = a.x * a.y * p;
+  u = {1.0 + s * a.x * a.x * p, s * q, -s * a.x};
+  v = {q, s + a.y * a.y * p, -a.y};
 }
 
 // Axis-aligned box.
