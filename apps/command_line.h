@@ -1,19 +1,25 @@
 // The command line, parsed the same way in every app: --help prints and exits
 // 0, a bad option prints CLI11's message and exits 2 (the exit status the
-// README promises for bad options); and the options of loading a scene and of
-// its light pass, defined once for every app that traces light.
+// README promises for bad options); and the options of loading a scene,
+// staging what it lacks and tracing its light, defined once for every app
+// that traces light.
 #pragma once
 
 #include "frustra/gltf_loader.h"
 #include "frustra/kernel.h"
 #include "frustra/scene.h"
 #include "frustra/spectrum.h"
+#include "frustra/staging.h"
 #include "frustra/tracer.h"
 
 #include <CLI/CLI.hpp>
 
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace frustra::app {
 
@@ -30,13 +36,69 @@ inline std::optional<int> parse_command_line(CLI::App& cli, int argc, char** arg
   return std::nullopt;
 }
 
-// How a scene is read and its light traced: --light-units, --glass, the light
-// pass's limits and tolerances, --spectral / --rgb, --kernel and --threads.
+// The numbers of a comma-separated list "X,Y,Z[,W]", between `min` and `max`
+// of them and each finite; nothing when the text is not such a list.
+inline std::optional<std::vector<double>> number_list(const std::string& text, std::size_t min, std::size_t max) {
+  std::vector<double> out;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t end = std::min(text.find(',', start), text.size());
+    const std::string item = text.substr(start, end - start);
+    char* stop = nullptr;
+    const double x = std::strtod(item.c_str(), &stop);
+    if (item.empty() || *stop != '\0' || !std::isfinite(x)) return std::nullopt;
+    out.push_back(x);
+    start = end + 1;
+  }
+  if (out.size() < min || out.size() > max) return std::nullopt;
+  return out;
+}
+
+// A CLI11 check that an option's value is such a list; `form` names it in the
+// message ("X,Y,Z[,LUX]"). With `nonzero_xyz`, the first three are not all zero.
+inline CLI::Validator number_list_check(std::size_t min, std::size_t max, const std::string& form,
+                                        bool nonzero_xyz = false) {
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        const auto v = number_list(text, min, max);
+        if (!v) return "expected " + form + " (finite numbers, no spaces)";
+        if (v->size() > 3 && (*v)[3] < 0.0) return "the light's strength must be >= 0";
+        if (nonzero_xyz && (*v)[0] == 0.0 && (*v)[1] == 0.0 && (*v)[2] == 0.0)
+          return "the direction must not be zero";
+        return "";
+      },
+      form);
+}
+
+// How a scene is read, staged and its light traced: --light-units, --glass,
+// the lights, camera and floor staging adds, the light pass's limits and
+// tolerances, --spectral / --rgb, --kernel and --threads.
 class TraceCommandLine {
  public:
   explicit TraceCommandLine(int default_threads) : threads_(default_threads) {}
 
   void add_to(CLI::App& cli) {
+    cli.add_option("--sun", suns_, "add a sun shining from direction X,Y,Z (towards the sun; +Y is up) with "
+                                   "illuminance LUX (W/m^2 with --light-units radiometric; default: a white "
+                                   "surface facing it has radiance 1); repeatable")
+        ->check(number_list_check(3, 4, "X,Y,Z[,LUX]", true))->type_name("X,Y,Z[,LUX]");
+    cli.add_option("--point", points_, "add a point light at X,Y,Z of intensity CD (W/sr with --light-units "
+                                       "radiometric; default: a white surface at the model's centre facing it "
+                                       "has radiance 1); repeatable")
+        ->check(number_list_check(3, 4, "X,Y,Z[,CD]"))->type_name("X,Y,Z[,CD]");
+    cli.add_flag("--floor", floor_, "add a diffuse floor (albedo 0.8) under the model's lowest point");
+    auto* look_from = cli.add_option("--look-from", look_from_, "render from a camera at X,Y,Z (default: in front "
+                                                                "of the model, above and to the right, framing it)")
+                          ->check(number_list_check(3, 3, "X,Y,Z"))->type_name("X,Y,Z");
+    auto* look_at = cli.add_option("--look-at", look_at_, "render from a camera aimed at X,Y,Z (default: the "
+                                                          "model's centre)")
+                        ->check(number_list_check(3, 3, "X,Y,Z"))->type_name("X,Y,Z");
+    auto* fov = cli.add_option("--fov", fov_, "vertical field of view of the camera --look-from or --look-at "
+                                              "stage, or of the one staged when the file has none, in degrees "
+                                              "(default 34.4)")
+                    ->check(CLI::Range(0.01, 179.0));
+    cli.add_option("-c,--camera", camera_, "camera (glTF camera or node name); default: the first")
+        ->excludes(look_from)->excludes(look_at)->excludes(fov);
     cli.add_option("--light-units", light_units_, "units of light intensities: photometric (glTF's cd "
                                                   "and lux, at 683 lm/W) or radiometric (W/sr, W/m^2)")
         ->check(CLI::IsMember({"photometric", "radiometric"}))->capture_default_str();
@@ -79,6 +141,39 @@ class TraceCommandLine {
     return {light_units_ == "radiometric" ? LightUnits::Radiometric : LightUnits::Photometric, glass_ == "solid"};
   }
 
+  // The scene at `path`, loaded and staged: its warnings and what staging
+  // added go to stderr, a line each.
+  Scene load_scene(const std::string& path) const {
+    const LoadOptions load = load_options();
+    Scene scene = load_gltf(path, load);
+    for (const std::string& w : scene.warnings) std::cerr << "warning: " << w << "\n";
+    StagingOptions staging;
+    staging.light_units = load.light_units;
+    for (const std::string& text : suns_) {
+      const std::vector<double> v = *number_list(text, 3, 4);
+      staging.suns.push_back({{v[0], v[1], v[2]}, v.size() > 3 ? std::optional(v[3]) : std::nullopt});
+    }
+    for (const std::string& text : points_) {
+      const std::vector<double> v = *number_list(text, 3, 4);
+      staging.points.push_back({{v[0], v[1], v[2]}, v.size() > 3 ? std::optional(v[3]) : std::nullopt});
+    }
+    staging.floor = floor_;
+    if (!look_from_.empty()) staging.look_from = point(look_from_);
+    if (!look_at_.empty()) staging.look_at = point(look_at_);
+    if (fov_ > 0.0) staging.yfov = fov_ * kPi / 180.0;
+    const Staging staged = stage_scene(scene, staging);
+    for (const std::string& n : staged.notes) std::cerr << "note: " << scene.source << ": " << n << "\n";
+    if (staged.default_light_added)
+      std::cerr << "note: choose the light with --sun X,Y,Z[,LUX] or --point X,Y,Z[,CD], or put a "
+                   "KHR_lights_punctual light in the file\n";
+    if (staged.camera_added && look_from_.empty() && look_at_.empty())
+      std::cerr << "note: choose the view with --look-from X,Y,Z and --look-at X,Y,Z\n";
+    return scene;
+  }
+
+  // The camera --camera names ("" for the scene's first).
+  const std::string& camera() const { return camera_; }
+
   // The light pass's options for `scene`: as given, with the scene's default
   // bands unless --spectral or --rgb chose them.
   TraceOptions trace_options(const Scene& scene) const {
@@ -101,7 +196,16 @@ class TraceCommandLine {
   TraceOptions& options() { return trace_; }
 
  private:
+  static Vec3 point(const std::string& text) {
+    const std::vector<double> v = *number_list(text, 3, 3);
+    return {v[0], v[1], v[2]};
+  }
+
   std::string light_units_ = "photometric", glass_ = "auto", kernel_ = "filtered";
+  std::vector<std::string> suns_, points_;
+  std::string look_from_, look_at_, camera_;
+  double fov_ = 0.0;
+  bool floor_ = false;
   int spectral_ = 0;
   bool rgb_ = false;
   int threads_;

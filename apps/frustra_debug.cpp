@@ -273,7 +273,7 @@ int main(int argc, char** argv) {
                "polyhedron, grouped by generation and kind; footprints as polygons) and JSON (every beam's\n"
                "numbers, the ledger at the top). On one thread by default: with more, the beams come out in\n"
                "a different order each run."};
-  std::string scene_path, obj_path, json_path, beam_id, pixel, camera, kinds_text = "primary,reflected,refracted,escaped";
+  std::string scene_path, obj_path, json_path, beam_id, pixel, kinds_text = "primary,reflected,refracted,escaped";
   int light = -1, width = 640;
   double escape_length = 0.0;
   bool quiet = false;
@@ -289,7 +289,6 @@ int main(int argc, char** argv) {
   cli.add_option("--pixel", pixel, "write only the beams that light the point the camera sees at pixel X,Y "
                                    "(of a --width wide image), and their ancestors");
   cli.add_option("-w,--width", width, "image width for --pixel")->check(CLI::Range(1, 65536))->capture_default_str();
-  cli.add_option("-c,--camera", camera, "camera for --pixel (default: the first)");
   cli.add_option("--escape-length", escape_length, "how far escaped parts are drawn (default: the scene's diagonal)")
       ->check(CLI::PositiveNumber);
   app::TraceCommandLine command(1);
@@ -306,8 +305,7 @@ int main(int argc, char** argv) {
       sel.kinds.insert(k);
     }
     if (!beam_id.empty()) sel.beam = beam_id;
-    Scene scene = load_gltf(scene_path, command.load_options());
-    for (const std::string& w : scene.warnings) std::cerr << "warning: " << w << "\n";
+    Scene scene = command.load_scene(scene_path);
     if (light >= 0) {
       if (std::size_t(light) >= scene.lights.size())
         throw std::invalid_argument("--light " + std::to_string(light) + ": the scene has " +
@@ -327,7 +325,7 @@ int main(int argc, char** argv) {
       std::istringstream in(pixel);
       if (!(in >> x >> comma >> y) || comma != ',' || !in.eof())
         throw std::invalid_argument("--pixel " + pixel + ": expected X,Y");
-      const Camera& cam = scene.camera(camera);
+      const Camera& cam = scene.camera(command.camera());
       const int height = image_height(cam, width);
       if (x < 0 || y < 0 || x >= width || y >= height)
         throw std::invalid_argument("--pixel " + pixel + ": outside the " + std::to_string(width) + "x" +

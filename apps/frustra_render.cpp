@@ -31,7 +31,7 @@ int main(int argc, char** argv) {
   CLI::App cli{"frustra-render: exact forward light tracing of a glTF 2.0 scene.\n"
                "Traces every light as triangular beams split exactly against the scene,\n"
                "then renders the camera's view to OpenEXR (linear sRGB radiance)."};
-  std::string scene_path, exr_path, png_path, camera, ledger_path, pixels = "exact", camera_paths = "all";
+  std::string scene_path, exr_path, png_path, ledger_path, pixels = "exact", camera_paths = "all";
   int width = 640, spp = 16, edge_spp = 64;
   double exposure = 0.0;
   bool quiet = false;
@@ -53,7 +53,6 @@ int main(int argc, char** argv) {
                                                  "glass; direct: only directly, mirrors and glass black (the light "
                                                  "paths L S* D E of a particle tracer's reference)")
       ->check(CLI::IsMember({"all", "direct"}))->capture_default_str();
-  cli.add_option("-c,--camera", camera, "camera (glTF camera or node name); default: the first");
   cli.add_option("--ledger-json", ledger_path, "write the light ledger and the pass's statistics as JSON here");
   cli.add_option("--exposure", exposure, "PNG exposure in stops (EXR is unaffected)")
       ->capture_default_str();
@@ -87,9 +86,8 @@ int main(int argc, char** argv) {
 
   try {
     const auto t_load = std::chrono::steady_clock::now();
-    const frustra::Scene scene = frustra::load_gltf(scene_path, command.load_options());
-    for (const std::string& w : scene.warnings) std::cerr << "warning: " << w << "\n";
-    const frustra::Camera& cam = scene.camera(camera);  // fail before the light pass
+    const frustra::Scene scene = command.load_scene(scene_path);
+    (void)scene.camera(command.camera());  // fail before the light pass
     const double load_s = seconds_since(t_load);
 
     frustra::TraceOptions trace = command.trace_options(scene);
@@ -122,7 +120,7 @@ int main(int argc, char** argv) {
     render.edge_spp = edge_spp;
     render.exact_direct_view = pixels == "exact";
     render.specular_view = camera_paths == "all";
-    render.camera = camera;
+    render.camera = command.camera();
     render.threads = trace.threads;
     render.kernel = trace.kernel;
     render.bands = trace.bands;
@@ -169,7 +167,6 @@ int main(int argc, char** argv) {
                  (unsigned long long)st.filter_failures, (unsigned long long)st.predicate_zeros,
                  st.max_partition_error);
     transport.ledger.print(std::cerr);
-    (void)cam;
     return 0;
   } catch (const frustra::SceneError& e) {
     std::cerr << "error: " << e.what() << "\n";

@@ -17,6 +17,7 @@ add_library(frustra_objects OBJECT
   src/scene.cpp
   src/scene_generator.cpp
   src/gltf_loader.cpp
+  src/staging.cpp
   src/beam_mesh.cpp
   src/bvh.cpp
   src/lights.cpp

@@ -23,7 +23,8 @@ add_executable(frustra_tests
   shard_test.cpp
   bvh_test.cpp
   smooth_test.cpp
-  smooth_optics_test.cpp)
+  smooth_optics_test.cpp
+  staging_test.cpp)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(tinyobjloader CONFIG REQUIRED)
 # CGAL: the predicates' exact stage is checked against its exact predicate.
@@ -58,9 +59,7 @@ bad_input(index_out_of_range "meshes\\[0\\].primitives\\[0\\]: index 7 out of ra
 bad_input(nan_coordinate "POSITION: vertex 2 is NaN or infinite" ${BAD}/nan_coordinate.gltf -o ${OUT})
 bad_input(huge_coordinate "exceeds 1e\\+15 in magnitude" ${BAD}/huge_coordinate.gltf -o ${OUT})
 bad_input(required_extension "extension 'KHR_draco_mesh_compression' is required" ${BAD}/required_extension.gltf -o ${OUT})
-bad_input(no_light "has no light" ${BAD}/no_light.gltf -o ${OUT})
 bad_input(negative_light "intensity must be a finite, non-negative number" ${BAD}/negative_light.gltf -o ${OUT})
-bad_input(no_camera "has no perspective camera" ${BAD}/no_camera.gltf -o ${OUT})
 bad_input(unknown_camera "no camera named 'nope'" ${PROJECT_SOURCE_DIR}/data/refs/s1_plane_point.gltf -o ${OUT} --camera nope)
 bad_input(node_cycle "the node hierarchy has a cycle" ${BAD}/node_cycle.gltf -o ${OUT})
 bad_input(bad_light_units "light-units" ${PROJECT_SOURCE_DIR}/data/refs/s1_plane_point.gltf -o ${OUT} --light-units lumens)
@@ -75,7 +74,27 @@ bad_input(unwritable_output "cannot write" ${PROJECT_SOURCE_DIR}/data/refs/s1_pl
 bad_input(shard_out_of_range "--shard: expected K/N with 0 <= K < N" ${PROJECT_SOURCE_DIR}/data/refs/s1_plane_point.gltf -o ${OUT} --shard 4/4)
 bad_input(shard_not_a_fraction "--shard: expected K/N" ${PROJECT_SOURCE_DIR}/data/refs/s1_plane_point.gltf -o ${OUT} --shard two)
 bad_input(shard_with_edge_spp "--edge-spp cannot be used with --shard" ${PROJECT_SOURCE_DIR}/data/refs/s1_plane_point.gltf -o ${OUT} --shard 1/4 --edge-spp 64)
+bad_input(version_1 "asset.version: glTF 1.0 is not supported" ${BAD}/version_1.gltf -o ${OUT})
+bad_input(missing_buffer "buffers\\[0\\]: its file 'missing%20buffer.bin' was not found" ${BAD}/missing_buffer.gltf -o ${OUT})
+bad_input(quantized_without_extension "POSITION: componentType 5122 .*KHR_mesh_quantization" ${BAD}/quantized_without_extension.gltf -o ${OUT})
+bad_input(sun_not_a_list "--sun: expected X,Y,Z\\[,LUX\\]" ${BAD}/valid_minimal.gltf -o ${OUT} --sun 1,2)
+bad_input(sun_zero "--sun: the direction must not be zero" ${BAD}/valid_minimal.gltf -o ${OUT} --sun 0,0,0)
+bad_input(sun_negative "--sun: the light's strength must be >= 0" ${BAD}/valid_minimal.gltf -o ${OUT} --sun 0,1,0,-5)
+bad_input(point_nan "--point: expected X,Y,Z\\[,CD\\]" ${BAD}/valid_minimal.gltf -o ${OUT} --point nan,1,0)
+bad_input(look_from_and_camera "--look-from excludes --camera" ${BAD}/valid_minimal.gltf -o ${OUT} --look-from 1,2,3 --camera x)
+bad_input(look_from_is_look_at "the look-from point \\(1, 2, 3\\) is the look-at point" ${BAD}/valid_minimal.gltf -o ${OUT} --look-from 1,2,3 --look-at 1,2,3)
+bad_input(fov_out_of_range "--fov" ${BAD}/valid_minimal.gltf -o ${OUT} --fov 180)
 bad_input(unknown_kernel "--kernel: .*not in" ${PROJECT_SOURCE_DIR}/data/refs/s1_plane_point.gltf -o ${OUT} --kernel float)
+
+# Files without a light or a camera render: what is added is announced.
+function(staged name pattern)
+  add_test(NAME app.staging.${name} COMMAND bash ${CHECK} --success "${pattern}" ${RENDER} ${ARGN} -q -w 64)
+endfunction()
+set(LOADER ${PROJECT_SOURCE_DIR}/data/loader)
+staged(no_light "note: .*no_light.gltf: the scene has no light: added 'default sun'" ${LOADER}/no_light.gltf -o ${OUT})
+staged(no_camera "note: .*no_camera.gltf: the scene has no camera: added 'staged camera'" ${LOADER}/no_camera.gltf -o ${OUT})
+staged(requested "added 'sun 1', a sun shining from \\(0, 1, 0\\) at 5000 lux.*added 'point 1', a point light at \\(0, 2, 0\\) of 10 cd.*added 'staged camera' at \\(3, 3, 3\\) aimed at \\(0, 0, 0\\), vertical field of view 50 degrees.*added a floor"
+  ${LOADER}/no_light.gltf -o ${OUT} --sun 0,2,0,5000 --point 0,2,0,10 --look-from 3,3,3 --look-at 0,0,0 --fov 50 --floor)
 
 # frustra-fuzzgen on bad options.
 set(FUZZGEN $<TARGET_FILE:frustra-fuzzgen>)
@@ -100,6 +119,8 @@ debug_bad_input(unknown_kind "--kinds: unknown kind 'mirrors'" ${DEBUG_SCENE} --
 debug_bad_input(light_out_of_range "--light 3: the scene has 1 lights" ${DEBUG_SCENE} --obj ${DEBUG_OUT} --light 3)
 debug_bad_input(bad_pixel "--pixel 12: expected X,Y" ${DEBUG_SCENE} --obj ${DEBUG_OUT} --pixel 12)
 debug_bad_input(pixel_outside "--pixel 700,10: outside the 640x427 image" ${DEBUG_SCENE} --obj ${DEBUG_OUT} --pixel 700,10)
+add_test(NAME debug.staging.no_light COMMAND bash ${CHECK} --success "the scene has no light: added 'default sun'"
+  ${DEBUGAPP} ${LOADER}/no_light.gltf --obj ${DEBUG_OUT} -q)
 debug_bad_input(unwritable_obj "cannot write" ${DEBUG_SCENE} --obj /nonexistent/dir/tree.obj)
 
 # The installed package works for a program outside the tree.

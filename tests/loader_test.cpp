@@ -144,16 +144,37 @@ TEST(Loader, BadInputNamesFileAndElement) {
   expect_error("nan_coordinate.gltf", "meshes[0].primitives[0].POSITION: vertex 2 is NaN or infinite");
   expect_error("huge_coordinate.gltf", "exceeds 1e+15 in magnitude");
   expect_error("required_extension.gltf", "'KHR_draco_mesh_compression' is required");
-  expect_error("no_light.gltf", "has no light");
   expect_error("negative_light.gltf", "lights[0]: intensity must be a finite, non-negative number");
   expect_error("node_cycle.gltf", "nodes[0]: the node hierarchy has a cycle");
-  const Scene no_cam = load_gltf(data_dir() + "/bad/no_camera.gltf");  // loads: the light pass runs
+  expect_error("version_1.gltf", "asset.version: glTF 1.0 is not supported: frustra reads glTF 2.x");
+  expect_error("min_version.gltf", "asset.minVersion: the file needs glTF 2.1");
+  expect_error("quantized_without_extension.gltf",
+               "meshes[0].primitives[0].POSITION: componentType 5122 (normalized) is not allowed for POSITION "
+               "(integer attributes need KHR_mesh_quantization in extensionsRequired)");
+  expect_error("missing_buffer.gltf", "buffers[0]: its file 'missing%20buffer.bin' was not found (looked for ");
+  // Without a light or a camera a file loads (staging.h adds them); the
+  // scene has none until then.
+  const Scene no_light = load_gltf(data_dir() + "/loader/no_light.gltf");
+  EXPECT_TRUE(no_light.lights.empty());
+  const Scene no_cam = load_gltf(data_dir() + "/loader/no_camera.gltf");
   EXPECT_THROW(no_cam.camera(), SceneError);
 }
 
+// KHR_mesh_quantization: normalized shorts are positions in [-1, 1], here
+// scaled by 2 in their node (a 4 x 4 square).
+TEST(Loader, QuantizedPositionsAreReadWhenTheExtensionIsRequired) {
+  const Scene s = load_gltf(data_dir() + "/loader/quantized.gltf");
+  ASSERT_EQ(s.triangles.size(), 2u);
+  EXPECT_DOUBLE_EQ(total_area(s), 16.0);
+  Bounds3 b;
+  for (const Triangle& t : s.triangles) b.extend(t.bounds());
+  EXPECT_EQ(b.lo, Vec3(-2, 0, -2));
+  EXPECT_EQ(b.hi, Vec3(2, 0, 2));
+}
+
 // Arbitrary bytes never crash the loader: they load or throw SceneError.
-// A valid file with a few bytes changed either loads (a scene with its light,
-// camera and finalised triangles) or throws a SceneError that names the file;
+// A valid file with a few bytes changed either loads (a scene with finalised,
+// finite triangles) or throws a SceneError that names the file;
 // nothing else escapes, and nothing crashes.
 TEST(Loader, GarbageIsAnErrorNamingTheFileOrAScene) {
   std::ifstream in(data_dir() + "/bad/valid_minimal.gltf");
@@ -166,7 +187,7 @@ TEST(Loader, GarbageIsAnErrorNamingTheFileOrAScene) {
     if (std::isdigit(static_cast<unsigned char>(base[i]))) digits.push_back(i);
   std::mt19937_64 rng(5);
   int loaded = 0, refused = 0;
-  for (int k = 0; k < 300; ++k) {
+  for (int k = 0; k < 600; ++k) {
     std::string bytes = base;
     for (int m = 0; m < 3; ++m) {
       if (k % 2) bytes[digits[rng() % digits.size()]] = "0123456789"[rng() % 10];  // values
@@ -175,7 +196,6 @@ TEST(Loader, GarbageIsAnErrorNamingTheFileOrAScene) {
     try {
       const Scene s = load_gltf_from_memory(bytes, "garbage.gltf", data_dir() + "/bad");
       ++loaded;
-      EXPECT_FALSE(s.lights.empty()) << k;
       EXPECT_TRUE(s.finalised()) << k;
       for (const Triangle& t : s.triangles)
         for (const Vec3& v : t.v) EXPECT_TRUE(std::isfinite(v.x + v.y + v.z)) << k;

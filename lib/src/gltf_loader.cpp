@@ -9,12 +9,17 @@
 
 #include <tiny_gltf.h>
 
+#include <nlohmann/json.hpp>
+
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <functional>
@@ -93,7 +98,12 @@ class Loader {
 
   std::vector<double> read_accessor(int index, const std::string& element, int& components,
                                     std::size_t& count, bool integral_only = false) const;
+  void check_version();
   void check_extensions();
+  // Fails unless `accessor`'s components are of a type glTF allows for
+  // `attribute` (its core types, and KHR_mesh_quantization's when the file
+  // requires that extension).
+  void check_attribute_type(int accessor, const std::string& attribute, const std::string& element) const;
   void load_materials();
   int texture(int index, const std::string& element);
   void load_lights();
@@ -111,6 +121,7 @@ class Loader {
   std::set<std::string> warned_;
   std::vector<Light> light_defs_;
   int default_material_ = -1;
+  bool quantized_ = false;  // KHR_mesh_quantization is required: integer attributes allowed
   std::map<int, int> textures_;  // glTF texture -> Scene::textures
   std::map<int, int> texcoord_;  // textured material -> the TEXCOORD set its texture uses
 };
@@ -296,10 +307,57 @@ std::vector<double> Loader::read_accessor(int index, const std::string& element,
   return out;
 }
 
+void Loader::check_attribute_type(int accessor, const std::string& attribute, const std::string& element) const {
+  if (accessor < 0 || std::size_t(accessor) >= m_->accessors.size()) return;  // read_accessor names it
+  const tinygltf::Accessor& a = m_->accessors[accessor];
+  const int type = a.componentType;
+  if (type == TINYGLTF_COMPONENT_TYPE_FLOAT) return;
+  const bool texcoord = attribute.rfind("TEXCOORD_", 0) == 0;
+  // Core glTF: texture coordinates may be normalized unsigned bytes or shorts.
+  if (texcoord && a.normalized &&
+      (type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE || type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT))
+    return;
+  const bool integer = type == TINYGLTF_COMPONENT_TYPE_BYTE || type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ||
+                       type == TINYGLTF_COMPONENT_TYPE_SHORT || type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
+  // KHR_mesh_quantization: positions and texture coordinates of any 8- or
+  // 16-bit type; normals of normalized signed ones.
+  if (quantized_ && integer &&
+      (attribute != "NORMAL" ||
+       (a.normalized && (type == TINYGLTF_COMPONENT_TYPE_BYTE || type == TINYGLTF_COMPONENT_TYPE_SHORT))))
+    return;
+  fail(element + "." + attribute,
+       "componentType " + std::to_string(type) + (a.normalized ? " (normalized)" : "") + " is not allowed for " +
+           attribute +
+           (quantized_ ? " even with KHR_mesh_quantization"
+                       : " (integer attributes need KHR_mesh_quantization in extensionsRequired)"));
+}
+
 double number(const tinygltf::Value& v, const char* key, double fallback) {
   if (!v.IsObject() || !v.Has(key)) return fallback;
   const tinygltf::Value& x = v.Get(key);
   return x.IsNumber() ? x.GetNumberAsDouble() : fallback;
+}
+
+// glTF 2.x only: a file of another major version (or needing a later minor
+// one) would be misread, not rejected, by a 2.0 reader.
+void Loader::check_version() {
+  auto parse = [this](const std::string& text, const char* field) {
+    int major = -1, minor = -1;
+    char dot = 0, rest = 0;
+    if (std::sscanf(text.c_str(), "%d%c%d%c", &major, &dot, &minor, &rest) != 3 || dot != '.' || major < 0 ||
+        minor < 0)
+      fail(std::string("asset.") + field, "'" + text + "' is not a glTF version (\"2.0\")");
+    return std::pair(major, minor);
+  };
+  const int major = parse(m_->asset.version, "version").first;
+  if (major != 2)
+    fail("asset.version", "glTF " + m_->asset.version + " is not supported: frustra reads glTF 2.x" +
+                              (major == 1 ? " (convert the file, e.g. with the Khronos glTF 1.0 to 2.0 converter)" : ""));
+  if (!m_->asset.minVersion.empty()) {
+    const auto [min_major, min_minor] = parse(m_->asset.minVersion, "minVersion");
+    if (min_major != 2 || min_minor > 0)
+      fail("asset.minVersion", "the file needs glTF " + m_->asset.minVersion + "; frustra reads glTF 2.0");
+  }
 }
 
 void Loader::check_extensions() {
@@ -582,6 +640,7 @@ void Loader::load_mesh(int mesh, const Mat4& world, int node) {
     if (pos_it == prim.attributes.end()) fail(element, "has no POSITION attribute");
     int comps;
     std::size_t nverts;
+    check_attribute_type(pos_it->second, "POSITION", element);
     const std::vector<double> pos = read_accessor(pos_it->second, element + ".POSITION", comps, nverts);
     if (comps != 3) fail(element + ".POSITION", "must be VEC3");
     std::vector<Vec3> verts(nverts);
@@ -640,6 +699,7 @@ void Loader::load_mesh(int mesh, const Mat4& world, int node) {
       if (uit == prim.attributes.end())
         fail(element, "its material's baseColorTexture uses " + set + ", which the primitive does not have");
       std::size_t nuv;
+      check_attribute_type(uit->second, set, element);
       uvs = read_accessor(uit->second, element + "." + set, comps, nuv);
       if (comps != 2 || nuv != nverts) fail(element + "." + set, "must be VEC2 with one per vertex");
       for (double u : uvs)
@@ -651,6 +711,7 @@ void Loader::load_mesh(int mesh, const Mat4& world, int node) {
     auto nit = prim.attributes.find("NORMAL");
     if (nit != prim.attributes.end()) {
       std::size_t nn;
+      check_attribute_type(nit->second, "NORMAL", element);
       const std::vector<double> raw = read_accessor(nit->second, element + ".NORMAL", comps, nn);
       if (comps != 3 || nn != nverts) fail(element + ".NORMAL", "must be VEC3 with one normal per vertex");
       const glm::dmat4 to_world = glm::transpose(glm::inverse(world));
@@ -709,7 +770,10 @@ Scene Loader::load(const tinygltf::Model& model, const std::string& reader_warni
     while (!line.empty() && line.back() == ' ') line.pop_back();
     if (!line.empty()) warn("glTF reader: " + line);
   }
+  check_version();
   check_extensions();
+  quantized_ = std::find(model.extensionsRequired.begin(), model.extensionsRequired.end(),
+                         "KHR_mesh_quantization") != model.extensionsRequired.end();
   load_materials();
   load_lights();
   std::vector<int> roots;
@@ -730,8 +794,6 @@ Scene Loader::load(const tinygltf::Model& model, const std::string& reader_warni
   }
   std::vector<int> path;
   for (int r : roots) visit(r, Mat4(1.0), path);
-  if (scene_.lights.empty())
-    throw SceneError(name_ + ": the scene has no light (frustra needs a KHR_lights_punctual light on a node)");
   if (scene_.degenerate_triangles > 0)
     warn(std::to_string(scene_.degenerate_triangles) + " zero-area triangles are left out of the light pass");
   scene_.finalise();
@@ -784,6 +846,50 @@ bool refuse_write(std::string* err, const std::string&, const std::vector<unsign
   return false;
 }
 
+// A URI's path with its %XX escapes decoded (glTF URIs are RFC 3986).
+std::string decoded_uri(const std::string& uri) {
+  std::string out;
+  for (std::size_t i = 0; i < uri.size(); ++i) {
+    if (uri[i] == '%' && i + 2 < uri.size() && std::isxdigit((unsigned char)uri[i + 1]) &&
+        std::isxdigit((unsigned char)uri[i + 2])) {
+      out += char(std::stoi(uri.substr(i + 1, 2), nullptr, 16));
+      i += 2;
+    } else {
+      out += uri[i];
+    }
+  }
+  return out;
+}
+
+// When tinygltf refuses a file, its message names a missing file but not the
+// element that refers to it: this finds the first buffer or image whose
+// external file does not exist and throws naming both.
+void name_missing_file(const std::string& bytes, const std::string& name, const std::string& base_dir) {
+  std::string text = bytes;
+  if (bytes.size() >= 20 && bytes.compare(0, 4, "glTF") == 0) {
+    std::uint32_t length = 0;
+    std::memcpy(&length, bytes.data() + 12, 4);
+    text = bytes.substr(20, std::min<std::size_t>(length, bytes.size() - 20));
+  }
+  const nlohmann::json doc = nlohmann::json::parse(text, nullptr, false);
+  if (!doc.is_object()) return;
+  for (const char* array : {"buffers", "images"}) {
+    const auto it = doc.find(array);
+    if (it == doc.end() || !it->is_array()) continue;
+    for (std::size_t i = 0; i < it->size(); ++i) {
+      const nlohmann::json& item = (*it)[i];
+      if (!item.is_object() || !item.contains("uri") || !item["uri"].is_string()) continue;
+      const std::string uri = item["uri"].get<std::string>();
+      if (uri.rfind("data:", 0) == 0) continue;
+      const std::filesystem::path file = std::filesystem::path(base_dir) / decoded_uri(uri);
+      std::error_code ec;
+      if (!std::filesystem::is_regular_file(file, ec))
+        throw SceneError(name + ": " + at(array, i) + ": its file '" + uri + "' was not found (looked for " +
+                         file.string() + ")");
+    }
+  }
+}
+
 }  // namespace
 
 Scene load_gltf_from_memory(const std::string& bytes, const std::string& name,
@@ -804,6 +910,7 @@ Scene load_gltf_from_memory(const std::string& bytes, const std::string& name,
     ok = parser.LoadASCIIFromString(&model, &err, &warn, bytes.data(), unsigned(bytes.size()), base_dir);
   }
   if (!ok) {
+    name_missing_file(bytes, name, base_dir);
     while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
     throw SceneError(name + ": not a valid glTF file: " + (err.empty() ? "parse error" : err));
   }

@@ -49,6 +49,20 @@ Spectrum Light::flux() const {
   return Spectrum(0.0);  // a directional light's flux depends on the area it covers
 }
 
+Camera Camera::looking_at(std::string name, const Vec3& eye, const Vec3& target, double yfov, double aspect) {
+  Camera c;
+  c.name = c.node_name = std::move(name);
+  c.position = eye;
+  c.forward = glm::normalize(target - eye);
+  Vec3 right = glm::cross(c.forward, Vec3(0, 1, 0));
+  if (right == Vec3(0.0)) right = glm::cross(c.forward, Vec3(0, 0, 1));
+  c.right = glm::normalize(right);
+  c.up = glm::cross(c.right, c.forward);
+  c.yfov = yfov;
+  c.aspect = aspect;
+  return c;
+}
+
 void Scene::finalise() { bvh.build(triangles); }
 
 Vec3 Scene::interpolated_normal(int tri, const Vec3& x) const {

@@ -112,15 +112,7 @@ inline void add_sphere(Scene& s, Vec3 centre, double radius, int subdivisions, i
 
 // A camera at `eye` looking at `target` with +Y up.
 inline void add_camera(Scene& s, Vec3 eye, Vec3 target, double yfov, double aspect) {
-  Camera c;
-  c.name = numbered("camera", s.cameras.size());
-  c.position = eye;
-  c.forward = glm::normalize(target - eye);
-  c.right = glm::normalize(glm::cross(c.forward, Vec3(0, 1, 0)));
-  c.up = glm::cross(c.right, c.forward);
-  c.yfov = yfov;
-  c.aspect = aspect;
-  s.cameras.push_back(c);
+  s.cameras.push_back(Camera::looking_at(numbered("camera", s.cameras.size()), eye, target, yfov, aspect));
 }
 
 // The directory of the project's data/ (set by CMake).

@@ -88,6 +88,10 @@ struct FRUSTRA_API Camera {
   Vec3 right{1, 0, 0}, up{0, 1, 0}, forward{0, 0, -1};  // orthonormal, world space
   double yfov = kPi / 4.0;
   double aspect = 4.0 / 3.0;
+
+  // A camera at `eye` aimed at `target` (a different point), +Y up (+Z up
+  // when it looks straight up or down).
+  static Camera looking_at(std::string name, const Vec3& eye, const Vec3& target, double yfov, double aspect);
 };
 
 struct FRUSTRA_API Scene {
