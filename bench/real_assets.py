@@ -6,10 +6,11 @@
 
 Renders, at the defaults (but for --width and --threads), the committed
 real-asset suite (data/assets/), the larger Khronos sample models named by
---models from a checkout of the glTF Sample Assets at --samples (each staged
-with a sun, a camera and a floor by stage_asset.py, textures stripped, glass
-made smooth), and dense glass of 200k triangles (dense_glass.py: a sphere and
-a cube, whose internal reflections are the worst case for the beam tree).
+--models from a checkout of the glTF Sample Assets at --samples (as shipped,
+textures and all), both with --floor and the default sun and camera
+frustra-render adds to a file without them, and dense glass of 200k
+triangles (dense_glass.py: a sphere and a cube, whose internal reflections are
+the worst case for the beam tree).
 Prints one row per scene: triangles, beams split, light pass and camera pass
 seconds (frustra-render's own figures), peak resident memory of the render
 (the child's own, from wait4), what the budget or the depth cap truncated, and
@@ -77,28 +78,25 @@ def main():
     for name in sorted(os.listdir(assets)):
         path = os.path.join(assets, name, name + ".gltf")
         if os.path.exists(path):
-            scenes.append((name, path))
+            scenes.append((name, path, ("--floor",)))
     if args.samples:
         for name in args.models.split(","):
             src = os.path.join(args.samples, "Models", name, "glTF", name + ".gltf")
             if not os.path.exists(src):
                 print(f"real_assets: {src}: not there, skipped", file=sys.stderr)
                 continue
-            staged = os.path.join(args.work, name + ".gltf")
-            subprocess.run([sys.executable, os.path.join(HERE, "stage_asset.py"), "--strip-textures",
-                            "--smooth-glass", src, staged], check=True, capture_output=True)
-            scenes.append((name, staged))
+            scenes.append((name, src, ("--floor",)))
     for shape in ("sphere", "cube"):
         path = os.path.join(args.work, f"dense_glass_{shape}.gltf")
         subprocess.run([sys.executable, os.path.join(HERE, "dense_glass.py"), "--shape", shape, "--triangles",
                         "200000", path], check=True, capture_output=True)
-        scenes.append((f"dense glass {shape} (200k)", path))
+        scenes.append((f"dense glass {shape} (200k)", path, ()))
 
     print(f"frustra-render at the defaults, --width {args.width}, --threads {args.threads}\n")
     print("| scene | triangles | beams split | light pass (s) | camera pass (s) | peak RSS (MiB) | truncated | imbalance |")
     print("|---|---|---|---|---|---|---|---|")
-    for name, path in scenes:
-        r = run(args.render, path, args.work, args.width, args.threads)
+    for name, path, extra in scenes:
+        r = run(args.render, path, args.work, args.width, args.threads, extra)
         if "error" in r:
             print(f"| {name} | error: {r['error']} | | | | | | |")
             continue

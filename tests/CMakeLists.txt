@@ -24,7 +24,8 @@ add_executable(frustra_tests
   bvh_test.cpp
   smooth_test.cpp
   smooth_optics_test.cpp
-  staging_test.cpp)
+  staging_test.cpp
+  material_test.cpp)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(tinyobjloader CONFIG REQUIRED)
 # CGAL: the predicates' exact stage is checked against its exact predicate.
@@ -93,6 +94,10 @@ endfunction()
 set(LOADER ${PROJECT_SOURCE_DIR}/data/loader)
 staged(no_light "note: .*no_light.gltf: the scene has no light: added 'default sun'" ${LOADER}/no_light.gltf -o ${OUT})
 staged(no_camera "note: .*no_camera.gltf: the scene has no camera: added 'staged camera'" ${LOADER}/no_camera.gltf -o ${OUT})
+foreach(asset Avocado WaterBottle GlassBrokenWindow)
+  staged(asset_${asset} "the scene has no light: added 'default sun'.*the scene has no camera: added 'staged camera'"
+    ${PROJECT_SOURCE_DIR}/data/assets/${asset}/${asset}.gltf -o ${CMAKE_CURRENT_BINARY_DIR}/asset_${asset}.exr)
+endforeach()
 staged(requested "added 'sun 1', a sun shining from \\(0, 1, 0\\) at 5000 lux.*added 'point 1', a point light at \\(0, 2, 0\\) of 10 cd.*added 'staged camera' at \\(3, 3, 3\\) aimed at \\(0, 0, 0\\), vertical field of view 50 degrees.*added a floor"
   ${LOADER}/no_light.gltf -o ${OUT} --sun 0,2,0,5000 --point 0,2,0,10 --look-from 3,3,3 --look-at 0,0,0 --fov 50 --floor)
 

@@ -1,15 +1,18 @@
 // Real assets as users bring them: small Khronos sample models (data/assets/,
-// attribution in its README), staged with a sun, a camera and a floor at the
-// model's lowest point (bench/stage_asset.py), and the variants a user's scene
-// makes of them: without the floor, in millimetres and in kilometres (scaled
-// by 1e-3 and 1e3), and 1 km off the origin. Each is traced and rendered (in
-// CI also under ASan and UBSan): the ledger balances, nothing is NaN, the
-// image is lit; and since neither the sun's irradiance nor radiance depends on
-// the scene's size or place, every variant but the floorless one lands the
-// same fraction of the light and shows the same image as the staged asset.
+// attribution in its README: no light, no camera, textures stripped), staged
+// as frustra-render stages them (staging.h: the default sun, a camera framing
+// the model, and a floor at its lowest point), and the variants a user's
+// scene makes of them: without the floor, in millimetres and in kilometres
+// (scaled by 1e-3 and 1e3), and 1 km off the origin. Each is traced and
+// rendered (in CI also under ASan and UBSan): the ledger balances, nothing is
+// NaN, the image is lit; and since neither the sun's irradiance nor radiance
+// depends on the scene's size or place, every variant but the floorless one
+// lands the same fraction of the light and shows the same image as the
+// staged asset.
 #include "frustra/film.h"
 #include "frustra/gltf_loader.h"
 #include "frustra/renderer.h"
+#include "frustra/staging.h"
 #include "frustra/tracer.h"
 #include "support/scene_builder.h"
 
@@ -46,27 +49,26 @@ const char* to_string(Variant v) {
   return "";
 }
 
-// Every point of the scene (geometry, lights, cameras) through `f`.
+// Every vertex of the scene through `f`.
 void transform(Scene& s, const std::function<Vec3(const Vec3&)>& f) {
   for (Triangle& t : s.triangles)
     for (Vec3& v : t.v) v = f(v);
-  for (Light& l : s.lights) l.position = f(l.position);
-  for (Camera& c : s.cameras) c.position = f(c.position);
 }
 
 Scene load_variant(const std::string& asset, Variant v) {
   Scene s = load_gltf(data_dir() + "/assets/" + asset + "/" + asset + ".gltf");
   switch (v) {
-    case Variant::Staged: break;
-    case Variant::NoFloor: {
-      std::erase_if(s.triangles, [&](const Triangle& t) { return s.materials[t.material].name == "added_floor"; });
-      break;
-    }
+    case Variant::Staged:
+    case Variant::NoFloor: break;
     case Variant::Millimetres: transform(s, [](const Vec3& p) { return p * 1e-3; }); break;
     case Variant::Kilometres: transform(s, [](const Vec3& p) { return p * 1e3; }); break;
     case Variant::Moved: transform(s, [](const Vec3& p) { return p + Vec3(734.2, -281.9, 596.3); }); break;
   }
-  s.finalise();
+  EXPECT_TRUE(s.lights.empty() && s.cameras.empty()) << asset << " comes with a light or a camera";
+  StagingOptions staging;
+  staging.floor = v != Variant::NoFloor;
+  const Staging st = stage_scene(s, staging);
+  EXPECT_TRUE(st.default_light_added && st.camera_added);
   return s;
 }
 

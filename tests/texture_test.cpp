@@ -126,7 +126,7 @@ std::string replaced(std::string s, const std::string& from, const std::string& 
 TEST(Texture, BadTexturesAreErrorsThatNameTheElement) {
   const std::string good = checker_json();
   expect_load_error(replaced(good, "\"TEXCOORD_0\"", "\"TEXCOORD_7\""),
-                    "meshes[0].primitives[0]: its material's baseColorTexture uses TEXCOORD_0");
+                    "meshes[0].primitives[0]: its material's textures use TEXCOORD_0");
   expect_load_error(replaced(good, "\"baseColorTexture\": {\n     \"index\": 0", "\"baseColorTexture\": {\n     \"index\": 5"),
                     "materials[0].baseColorTexture: texture 5 does not exist (1 textures)");
   expect_load_error(replaced(good, "data:image/png;base64,iVBOR", "data:image/png;base64,AAAAR"),

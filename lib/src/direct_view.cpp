@@ -286,7 +286,7 @@ class TileView {
 bool integrated_exactly(const Material& material, bool front) {
   switch (surface_response(material, front)) {
     case SurfaceResponse::Absorbs: return true;  // black
-    case SurfaceResponse::Diffuse: return material.base_color_texture < 0;
+    case SurfaceResponse::Diffuse: return !material.base_color_texture && !material.emissive_texture;
     default: return false;
   }
 }

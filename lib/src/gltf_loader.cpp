@@ -6,6 +6,7 @@
 #include "frustra/errors.h"
 #include "frustra/image_io.h"
 #include "frustra/predicates.h"
+#include "text.h"
 
 #include <tiny_gltf.h>
 
@@ -38,16 +39,24 @@ namespace {
 const std::set<std::string> kSupportedExtensions = {
     "KHR_lights_punctual",      "KHR_materials_transmission", "KHR_materials_ior",
     "KHR_materials_volume",     "KHR_materials_dispersion",   "KHR_materials_emissive_strength",
-    "KHR_mesh_quantization",
+    "KHR_mesh_quantization",    "KHR_texture_transform",
 };
 // Material extensions read by this loader (the others are ignored with a warning).
 const std::set<std::string> kMaterialExtensions = {
     "KHR_materials_transmission", "KHR_materials_ior", "KHR_materials_volume",
     "KHR_materials_dispersion", "KHR_materials_emissive_strength",
 };
-// glTF's threshold between smooth specular and rough: frustra renders only
-// perfectly smooth specular surfaces (shared/SCENES.md).
+// Roughness up to which a mirror or glass is smooth (shared/SCENES.md), and
+// up to which it is nearly so: frustra renders only perfectly smooth specular
+// surfaces, so those between are rendered smooth with a warning naming them
+// (their highlights and caustics come out sharper than authored) and rougher
+// ones as diffuse.
 constexpr double kSmoothRoughness = 0.01;
+constexpr double kNearlySmoothRoughness = 0.1;
+// A beam cannot be metal on some texels and not on others: where a texture
+// sets metalness or transmission, the material is metal (or glass) when the
+// texture's mean makes it so for at least this share of its light.
+constexpr double kTexturedMajority = 0.5;
 
 // Vertex normals within this angle (radians) of their triangle's face normal
 // are that normal (a flat-shaded export, rounded to float): the triangle is
@@ -105,7 +114,18 @@ class Loader {
   // requires that extension).
   void check_attribute_type(int accessor, const std::string& attribute, const std::string& element) const;
   void load_materials();
-  int texture(int index, const std::string& element);
+  // Scene::textures index of glTF texture `index`, its texels decoded from
+  // sRGB (colours) or read as they are (data).
+  int texture(int index, const std::string& element, bool srgb);
+  // A material's textureInfo: the texture, KHR_texture_transform's map, and
+  // the TEXCOORD set it reads (one per material: another is warned of).
+  TextureRef texture_ref(int index, int texcoord, const tinygltf::ExtensionMap& extensions,
+                         const std::string& element, bool srgb, int material);
+  // The mean of each channel of the image of glTF texture `index`, linear for
+  // data textures (srgb false), as the light pass reads a texture it cannot
+  // follow per texel.
+  Spectrum texture_mean(int index, const std::string& element, bool srgb);
+  const Rgba8Image& image_of(int index, const std::string& element, std::string* label = nullptr) const;
   void load_lights();
   void visit(int node, const Mat4& parent, std::vector<int>& path);
   void load_mesh(int mesh, const Mat4& world, int node);
@@ -122,8 +142,8 @@ class Loader {
   std::vector<Light> light_defs_;
   int default_material_ = -1;
   bool quantized_ = false;  // KHR_mesh_quantization is required: integer attributes allowed
-  std::map<int, int> textures_;  // glTF texture -> Scene::textures
-  std::map<int, int> texcoord_;  // textured material -> the TEXCOORD set its texture uses
+  std::map<std::pair<int, bool>, int> textures_;  // (glTF texture, sRGB) -> Scene::textures
+  std::map<int, int> texcoord_;  // textured material -> the TEXCOORD set its textures use
 };
 
 bool decode_gltf_image(tinygltf::Image* image, const int index, std::string*, std::string*, int, int,
@@ -368,32 +388,38 @@ void Loader::check_extensions() {
     if (!kSupportedExtensions.count(e)) warn("extension '" + e + "' is not supported and is ignored");
 }
 
-// Scene::textures index of glTF texture `index` (decoded, sRGB to linear, once).
-int Loader::texture(int index, const std::string& element) {
-  if (auto it = textures_.find(index); it != textures_.end()) return it->second;
+const Rgba8Image& Loader::image_of(int index, const std::string& element, std::string* label) const {
   if (index < 0 || std::size_t(index) >= m_->textures.size())
     fail(element, "texture " + std::to_string(index) + " does not exist (" + std::to_string(m_->textures.size()) +
                       " textures)");
   const tinygltf::Texture& src = m_->textures[index];
-  const std::string tex = at("textures", index);
   if (src.source < 0 || std::size_t(src.source) >= m_->images.size())
-    fail(tex, "has no image (source " + std::to_string(src.source) + ", " + std::to_string(m_->images.size()) +
-                  " images)");
-  const std::string img = at("images", src.source);
+    fail(at("textures", index), "has no image (source " + std::to_string(src.source) + ", " +
+                                    std::to_string(m_->images.size()) + " images)");
   const std::string& uri = m_->images[src.source].uri;
-  const std::string label = img + (uri.empty() || uri.rfind("data:", 0) == 0 ? "" : " ('" + uri + "')");
+  const std::string name =
+      at("images", src.source) + (uri.empty() || uri.rfind("data:", 0) == 0 ? "" : " ('" + uri + "')");
+  if (label) *label = name;
   if (auto err = images_.errors.find(src.source); err != images_.errors.end())
-    fail(label, "cannot decode the image: " + err->second);
+    fail(name, "cannot decode the image: " + err->second);
   auto decoded = images_.images.find(src.source);
-  if (decoded == images_.images.end()) fail(label, "image data missing");
+  if (decoded == images_.images.end()) fail(name, "image data missing");
+  return decoded->second;
+}
+
+int Loader::texture(int index, const std::string& element, bool srgb) {
+  if (auto it = textures_.find({index, srgb}); it != textures_.end()) return it->second;
+  const Rgba8Image& image = image_of(index, element);
+  const tinygltf::Texture& src = m_->textures[index];
+  const std::string tex = at("textures", index);
   Texture t;
   t.name = src.name.empty() ? tex : src.name;
-  t.width = decoded->second.width;
-  t.height = decoded->second.height;
+  t.width = image.width;
+  t.height = image.height;
   // 8-bit codes decode through a table: 256 values, exact and fast.
   std::array<double, 256> linear;
-  for (int c = 0; c < 256; ++c) linear[c] = srgb_to_linear(c / 255.0);
-  const std::vector<unsigned char>& px = decoded->second.rgba;
+  for (int c = 0; c < 256; ++c) linear[c] = srgb ? srgb_to_linear(c / 255.0) : c / 255.0;
+  const std::vector<unsigned char>& px = image.rgba;
   t.texels.resize(std::size_t(t.width) * t.height);
   for (std::size_t i = 0; i < t.texels.size(); ++i)
     t.texels[i] = {linear[px[4 * i]], linear[px[4 * i + 1]], linear[px[4 * i + 2]]};
@@ -409,8 +435,51 @@ int Loader::texture(int index, const std::string& element) {
   }
   const int id = int(scene_.textures.size());
   scene_.textures.push_back(std::move(t));
-  textures_[index] = id;
+  textures_[{index, srgb}] = id;
   return id;
+}
+
+Spectrum Loader::texture_mean(int index, const std::string& element, bool srgb) {
+  const Rgba8Image& image = image_of(index, element);
+  const std::size_t n = std::size_t(image.width) * image.height;
+  Spectrum total(0.0);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int c = 0; c < 3; ++c) {
+      const double code = image.rgba[4 * i + c] / 255.0;
+      total[c] += srgb ? srgb_to_linear(code) : code;
+    }
+  return n > 0 ? total / double(n) : Spectrum(1.0);
+}
+
+TextureRef Loader::texture_ref(int index, int texcoord, const tinygltf::ExtensionMap& extensions,
+                               const std::string& element, bool srgb, int material) {
+  TextureRef ref;
+  if (auto it = extensions.find("KHR_texture_transform"); it != extensions.end()) {
+    // uv' = T R S uv (the extension's order), with R turning by -rotation.
+    const tinygltf::Value& v = it->second;
+    auto pair = [&](const char* key, double fallback) -> glm::dvec2 {
+      if (!v.Has(key)) return glm::dvec2(fallback);
+      const tinygltf::Value& a = v.Get(key);
+      if (!a.IsArray() || a.ArrayLen() != 2 || !a.Get(0).IsNumber() || !a.Get(1).IsNumber())
+        fail(element + ".KHR_texture_transform", std::string(key) + " must be an array of 2 numbers");
+      return {a.Get(0).GetNumberAsDouble(), a.Get(1).GetNumberAsDouble()};
+    };
+    const glm::dvec2 offset = pair("offset", 0.0), scale = pair("scale", 1.0);
+    const double rotation = number(v, "rotation", 0.0);
+    if (!std::isfinite(offset.x + offset.y + scale.x + scale.y + rotation))
+      fail(element + ".KHR_texture_transform", "offset, rotation and scale must be finite");
+    const double c = std::cos(rotation), s = std::sin(rotation);
+    ref.transform = glm::dmat3(c * scale.x, -s * scale.x, 0.0, s * scale.y, c * scale.y, 0.0, offset.x, offset.y, 1.0);
+    if (v.Has("texCoord")) texcoord = int(number(v, "texCoord", texcoord));
+  }
+  if (texcoord < 0 || texcoord > 15) fail(element, "texCoord " + std::to_string(texcoord) + " is not a TEXCOORD set");
+  const auto [set, inserted] = texcoord_.emplace(material, texcoord);
+  if (!inserted && set->second != texcoord)
+    warn(element + ": reads TEXCOORD_" + std::to_string(texcoord) + " where the material's other textures read "
+         "TEXCOORD_" + std::to_string(set->second) + "; frustra reads one set per material, TEXCOORD_" +
+         std::to_string(set->second));
+  ref.texture = texture(index, element, srgb);
+  return ref;
 }
 
 void Loader::load_materials() {
@@ -423,18 +492,27 @@ void Loader::load_materials() {
     const std::vector<double>& bc = pbr.baseColorFactor;
     if (bc.size() >= 3) mat.base_color = {bc[0], bc[1], bc[2]};
     for (int c = 0; c < 3; ++c)
-      if (!std::isfinite(mat.base_color[c]) || mat.base_color[c] < 0.0)
-        fail(element, "baseColorFactor must be finite and non-negative");
+      if (!(mat.base_color[c] >= 0.0 && mat.base_color[c] <= 1.0))
+        fail(element, "baseColorFactor must be numbers in [0, 1]");
     mat.double_sided = src.doubleSided;
     double emissive_strength = 1.0;
     double transmission = 0.0;
+    int transmission_texture = -1;
     bool volume = false;
     for (const auto& [ext, value] : src.extensions) {
       if (!kMaterialExtensions.count(ext)) {
         warn(element + " ('" + mat.name + "'): extension '" + ext + "' is ignored");
         continue;
       }
-      if (ext == "KHR_materials_transmission") transmission = number(value, "transmissionFactor", 0.0);
+      if (ext == "KHR_materials_transmission") {
+        transmission = number(value, "transmissionFactor", 0.0);
+        if (value.Has("transmissionTexture")) {
+          const tinygltf::Value& t = value.Get("transmissionTexture");
+          transmission_texture = t.IsObject() ? int(number(t, "index", -1.0)) : -1;
+          if (transmission_texture < 0)
+            fail(element, "KHR_materials_transmission.transmissionTexture has no texture index");
+        }
+      }
       if (ext == "KHR_materials_ior") mat.ior = number(value, "ior", 1.5);
       if (ext == "KHR_materials_volume") {
         volume = number(value, "thicknessFactor", 0.0) > 0.0;
@@ -462,34 +540,77 @@ void Loader::load_materials() {
     if (!std::isfinite(mat.ior) || mat.ior < 1.0) fail(element, "ior must be a finite number >= 1");
     if (!std::isfinite(mat.dispersion) || mat.dispersion < 0.0)
       fail(element, "KHR_materials_dispersion.dispersion must be a finite number >= 0");
+    const int index = int(scene_.materials.size());
+    const std::string named = element + " ('" + mat.name + "')";
     const std::vector<double>& em = src.emissiveFactor;
     if (em.size() >= 3) mat.emission = Spectrum(em[0], em[1], em[2]) * emissive_strength;
-    const double metallic = pbr.metallicFactor, roughness = pbr.roughnessFactor;
-    if (transmission >= 1.0 && roughness <= kSmoothRoughness) {
+    for (int c = 0; c < 3; ++c)
+      if (!std::isfinite(mat.emission[c]) || mat.emission[c] < 0.0)
+        fail(element, "emissiveFactor times emissiveStrength must be finite and non-negative");
+    if (src.emissiveTexture.index >= 0 && mat.emission != Spectrum(0.0))
+      mat.emissive_texture = texture_ref(src.emissiveTexture.index, src.emissiveTexture.texCoord,
+                                         src.emissiveTexture.extensions, element + ".emissiveTexture", true, index);
+
+    // Metalness, roughness and transmission: the factors, times the means of
+    // their textures where they have them (kTexturedMajority).
+    double metallic = pbr.metallicFactor, roughness = pbr.roughnessFactor;
+    if (pbr.metallicRoughnessTexture.index >= 0) {
+      const Spectrum mean = texture_mean(pbr.metallicRoughnessTexture.index,
+                                         element + ".metallicRoughnessTexture", false);
+      roughness *= mean[1];
+      metallic *= mean[2];
+      if (metallic >= kTexturedMajority) metallic = 1.0;
+      warn(named + ": metallicRoughnessTexture is read by its mean (metalness " + short_number(mean[2]) +
+           ", roughness " + short_number(mean[1]) + "): the material is " +
+           (metallic >= 1.0 ? "metal" : "not metal") + " everywhere, a beam cannot change material per texel");
+    }
+    if (transmission_texture >= 0) {
+      const double mean = texture_mean(transmission_texture, element + ".transmissionTexture", false)[0];
+      transmission *= mean;
+      if (transmission >= kTexturedMajority) transmission = 1.0;
+      warn(named + ": transmissionTexture is read by its mean (" + short_number(mean) + "): the material is " +
+           (transmission >= 1.0 ? "glass" : "not glass") + " everywhere");
+    }
+    const bool smooth = roughness <= kNearlySmoothRoughness;
+    if (transmission >= 1.0 && smooth) {
       mat.kind = MaterialKind::Glass;
       mat.thin_walled = !volume && !options_.solid_glass;
       if (mat.thin_walled)
-        warn(element + " ('" + mat.name + "'): glass without KHR_materials_volume is a thin sheet "
+        warn(named + ": glass without KHR_materials_volume is a thin sheet "
              "(light passes undeviated); give the material a thickness (KHR_materials_volume "
              "thicknessFactor > 0) or run with --glass solid to make it a refracting solid");
-    } else if (metallic >= 1.0 && transmission == 0.0 && roughness <= kSmoothRoughness) {
+    } else if (metallic >= 1.0 && transmission == 0.0 && smooth) {
       mat.kind = MaterialKind::Mirror;
     } else if ((metallic >= 1.0 && roughness < 1.0) || transmission > 0.0) {
       // glTF's default material is a fully rough metal: plain diffuse, no warning.
       // A metal made smoother than that, or any transmission, was meant to be
       // specular and cannot be rendered so.
-      warn(element + " ('" + mat.name + "'): rough or partial metal/glass (roughness " +
-           std::to_string(roughness) + ") is rendered as diffuse");
+      warn(named + ": rough or partial metal/glass (roughness " + short_number(roughness) + ", metalness " +
+           short_number(metallic) + ", transmission " + short_number(transmission) +
+           ") is rendered as diffuse");
     }
+    if (mat.kind != MaterialKind::Diffuse && roughness > kSmoothRoughness)
+      warn(named + ": roughness " + short_number(roughness) + " is rendered perfectly smooth (frustra's " +
+           (mat.kind == MaterialKind::Glass ? "glass" : "mirrors") + " are smooth; up to " +
+           short_number(kNearlySmoothRoughness) + " counts as smooth)");
     if (pbr.baseColorTexture.index >= 0) {
       if (mat.kind == MaterialKind::Diffuse) {
-        mat.base_color_texture = texture(pbr.baseColorTexture.index, element + ".baseColorTexture");
-        texcoord_[scene_.materials.size()] = pbr.baseColorTexture.texCoord;
+        mat.base_color_texture = texture_ref(pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord,
+                                             pbr.baseColorTexture.extensions, element + ".baseColorTexture", true,
+                                             index);
       } else {
-        warn(element + " ('" + mat.name + "'): baseColorTexture is used on diffuse surfaces only; "
-             "this mirror or glass uses baseColorFactor");
+        // A mirror's reflectance or a glass's tint is one colour per beam.
+        const Spectrum mean = texture_mean(pbr.baseColorTexture.index, element + ".baseColorTexture", true);
+        mat.base_color *= mean;
+        warn(named + ": baseColorTexture on a mirror or glass is read by its mean colour");
       }
     }
+    if (src.normalTexture.index >= 0)
+      warn(named + ": normalTexture is ignored (frustra follows the vertex normals, not a normal map)");
+    if (src.occlusionTexture.index >= 0)
+      warn(named + ": occlusionTexture is ignored (frustra's shadows are exact; baked occlusion would darken them twice)");
+    if (src.alphaMode == "MASK" || src.alphaMode == "BLEND")
+      warn(named + ": alphaMode " + src.alphaMode + " is not honoured yet: the surface is opaque");
 
     scene_.materials.push_back(mat);
   }
@@ -687,7 +808,9 @@ void Loader::load_mesh(int mesh, const Mat4& world, int node) {
     if (material < 0) {
       if (default_material_ < 0) {
         default_material_ = int(scene_.materials.size());
-        scene_.materials.push_back(Material{"default", MaterialKind::Diffuse});
+        Material fallback;
+        fallback.name = "default";
+        scene_.materials.push_back(fallback);
       }
       material = default_material_;
     }
@@ -697,7 +820,7 @@ void Loader::load_mesh(int mesh, const Mat4& world, int node) {
       const std::string set = "TEXCOORD_" + std::to_string(tc->second);
       auto uit = prim.attributes.find(set);
       if (uit == prim.attributes.end())
-        fail(element, "its material's baseColorTexture uses " + set + ", which the primitive does not have");
+        fail(element, "its material's textures use " + set + ", which the primitive does not have");
       std::size_t nuv;
       check_attribute_type(uit->second, set, element);
       uvs = read_accessor(uit->second, element + "." + set, comps, nuv);
@@ -705,6 +828,8 @@ void Loader::load_mesh(int mesh, const Mat4& world, int node) {
       for (double u : uvs)
         if (!std::isfinite(u)) fail(element + "." + set, "has a NaN or infinite coordinate");
     }
+    if (prim.attributes.count("COLOR_0"))
+      warn(element + ": COLOR_0 (vertex colours) is not honoured yet: the material's base colour is used");
     // Vertex normals, in world space (by the inverse transpose), unit; a
     // normal that is not finite or has no length is none.
     std::vector<Vec3> normals;

@@ -95,7 +95,7 @@ class CameraPaths {
         case SurfaceResponse::Dielectric:
           return through_glass(r, hit, x, signature);
         case SurfaceResponse::Diffuse:
-          return r.weight * (mat.emission + scene_.albedo(hit.triangle, x) / kPi *
+          return r.weight * (scene_.emission(hit.triangle, x) + scene_.albedo(hit.triangle, x) / kPi *
                                                 footprints_.irradiance(scene_, hit.triangle, x, hit.front,
                                                                        &signature));
       }
@@ -133,7 +133,7 @@ class CameraPaths {
     const std::optional<Vec3> t = glass.transmitted(d);
     if (!t) return reflected;
     next.ray = {x, *t};
-    next.weight = r.weight * (1.0 - f);
+    next.weight = r.weight * mat.base_color * (1.0 - f);
     next.medium = medium_beyond(r.medium, tri.material, mat, hit.front);
     return reflected + radiance(next, signature);
   }

@@ -78,13 +78,29 @@ Vec3 Scene::shading_normal(int tri, const Vec3& x) const {
   return glm::normalize(interpolated_normal(tri, x));
 }
 
+namespace {
+
+// `factor` times `ref`'s texel at point x of triangle t.
+Spectrum textured(const std::vector<Texture>& textures, const Triangle& t, const Vec3& x, const Spectrum& factor,
+                  const TextureRef& ref) {
+  if (!ref) return factor;
+  const Vec3 b = t.barycentric(x);
+  const glm::dvec2 uv = t.uv[0] * b[0] + t.uv[1] * b[1] + t.uv[2] * b[2];
+  return factor * textures[std::size_t(ref.texture)].sample(ref.map(uv));
+}
+
+}  // namespace
+
 Spectrum Scene::albedo(int tri, const Vec3& x) const {
   const Triangle& t = triangles[tri];
   const Material& m = materials[t.material];
-  if (m.base_color_texture < 0) return m.base_color;
-  const Vec3 b = t.barycentric(x);
-  const glm::dvec2 uv = t.uv[0] * b[0] + t.uv[1] * b[1] + t.uv[2] * b[2];
-  return m.base_color * textures[m.base_color_texture].sample(uv);
+  return textured(textures, t, x, m.base_color, m.base_color_texture);
+}
+
+Spectrum Scene::emission(int tri, const Vec3& x) const {
+  const Triangle& t = triangles[tri];
+  const Material& m = materials[t.material];
+  return textured(textures, t, x, m.emission, m.emissive_texture);
 }
 
 const Camera& Scene::camera(const std::string& name) const {

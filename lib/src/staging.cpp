@@ -1,6 +1,7 @@
 #include "frustra/staging.h"
 
 #include "frustra/errors.h"
+#include "text.h"
 
 #include <cmath>
 #include <sstream>
@@ -12,13 +13,6 @@ std::string point_text(const Vec3& p) {
   std::ostringstream os;
   os.precision(4);
   os << "(" << p.x << ", " << p.y << ", " << p.z << ")";
-  return os.str();
-}
-
-std::string number_text(double x) {
-  std::ostringstream os;
-  os.precision(4);
-  os << x;
   return os.str();
 }
 
@@ -85,7 +79,7 @@ class Stager {
     l.intensity = Spectrum(watts);
     scene_.lights.push_back(l);
     out_.notes.push_back(verb + " '" + name + "', a sun shining from " + point_text(-l.direction) + " at " +
-                         number_text(watts / to_watts_) + light_units(false) +
+                         short_number(watts / to_watts_) + light_units(false) +
                          (r.illuminance ? "" : " (a white surface facing it has radiance 1)"));
   }
 
@@ -110,7 +104,7 @@ class Stager {
     l.intensity = Spectrum(watts);
     scene_.lights.push_back(l);
     out_.notes.push_back("added '" + name + "', a point light at " + point_text(r.position) + " of " +
-                         number_text(watts / to_watts_) + light_units(true) +
+                         short_number(watts / to_watts_) + light_units(true) +
                          (r.intensity ? "" : " (a white surface at the model's centre facing it has radiance 1)"));
   }
 
@@ -135,7 +129,7 @@ class Stager {
                           Camera::looking_at("staged camera", eye, target, yfov, kDefaultAspect));
     out_.camera_added = true;
     out_.notes.push_back(reason + " 'staged camera' at " + point_text(eye) + " aimed at " + point_text(target) +
-                         ", vertical field of view " + number_text(yfov * 180.0 / kPi) + " degrees");
+                         ", vertical field of view " + short_number(yfov * 180.0 / kPi) + " degrees");
   }
 
   void add_floor() {
@@ -154,8 +148,8 @@ class Stager {
     const Vec3 a(x0, y, z0), b(x0, y, z1), c(x1, y, z1), d(x1, y, z0);
     scene_.triangles.push_back({{a, b, c}, material});
     scene_.triangles.push_back({{a, c, d}, material});
-    out_.notes.push_back("added a floor: a diffuse square (albedo " + number_text(kFloorAlbedo) + ") of side " +
-                         number_text(2.0 * half) + " at y = " + number_text(y) + ", the model's lowest point");
+    out_.notes.push_back("added a floor: a diffuse square (albedo " + short_number(kFloorAlbedo) + ") of side " +
+                         short_number(2.0 * half) + " at y = " + short_number(y) + ", the model's lowest point");
   }
 
   Scene& scene_;

@@ -919,7 +919,10 @@ class LightPass {
   void fresnel_split(const FragmentHit& hit, const ConvexPolygon& piece, double r, const Apex& apex, bool converging,
                      const Spectrum& flux, double whole, const RayAt& ray_at, SplitSink& sink) {
     reflect(hit, piece, Spectrum(r), flux, whole, options_.max_fragment_subdivision, sink);
-    const Spectrum kept = flux * (1.0 - r);
+    // The glass's base colour tints what it transmits; the rest is absorbed.
+    const Spectrum transmitted = flux * (1.0 - r);
+    const Spectrum kept = transmitted * hit.material.base_color;
+    sink.absorb(transmitted - kept);
     if (!admit(hit.beam, kept, whole, sink)) return;
     // Uniform over the child by construction: its flux over its measure.
     spawn(hit, BeamKind::Refracted, apex, converging, piece, std::nullopt, kept, whole, ray_at, sink);

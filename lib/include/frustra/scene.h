@@ -27,9 +27,12 @@ enum class MaterialKind { Diffuse, Mirror, Glass };
 struct FRUSTRA_API Material {
   std::string name;
   MaterialKind kind = MaterialKind::Diffuse;
-  Spectrum base_color{1.0};  // albedo (diffuse) or reflectance (mirror)
-  int base_color_texture = -1;  // index into Scene::textures; albedo = base_color * texel
-  Spectrum emission{0.0};    // emitted radiance seen by the camera, W/(m^2 sr)
+  // Albedo (diffuse), reflectance (mirror) or the tint of transmitted light
+  // at each crossing of the surface (glass, as KHR_materials_transmission says).
+  Spectrum base_color{1.0};
+  TextureRef base_color_texture;  // diffuse only: albedo = base_color * texel
+  Spectrum emission{0.0};         // emitted radiance seen by the camera, W/(m^2 sr)
+  TextureRef emissive_texture;    // emission = emission * texel
   double ior = 1.5;         // at the d line (587.6 nm) when dispersive
   double dispersion = 0.0;  // KHR_materials_dispersion: 20 / Abbe number; 0 = none
   bool double_sided = false;
@@ -123,6 +126,8 @@ struct FRUSTRA_API Scene {
   Vec3 interpolated_normal(int tri, const Vec3& x) const;
   // The albedo of triangle `tri` at its point x: base colour times texture.
   Spectrum albedo(int tri, const Vec3& x) const;
+  // The radiance triangle `tri` emits at its point x: emission times texture.
+  Spectrum emission(int tri, const Vec3& x) const;
   // The camera whose name or node name is `name`, or the first one; throws
   // SceneError when there is none.
   const Camera& camera(const std::string& name = {}) const;

@@ -7,7 +7,9 @@
 
 #include "frustra/spectrum.h"
 
+#include <glm/mat3x3.hpp>
 #include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
 
 #include <string>
 #include <vector>
@@ -30,6 +32,16 @@ struct FRUSTRA_API Texture {
 
   // The linear colour at uv (u to the right, v down, [0, 1] across the image).
   Spectrum sample(const Vec2& uv) const;
+};
+
+// A material's use of a texture: which one, and KHR_texture_transform's
+// affine map from a triangle's texture coordinates to the texture's
+// (the identity without the extension).
+struct FRUSTRA_API TextureRef {
+  int texture = -1;  // index into Scene::textures; -1: none
+  glm::dmat3 transform{1.0};
+  explicit operator bool() const { return texture >= 0; }
+  Vec2 map(const Vec2& uv) const { return Vec2(transform * glm::dvec3(uv, 1.0)); }
 };
 
 // sRGB transfer function, decoding (8-bit code / 255 to linear).
