@@ -86,6 +86,11 @@ class TraceCommandLine {
                                        "radiometric; default: a white surface at the model's centre facing it "
                                        "has radiance 1); repeatable")
         ->check(number_list_check(3, 4, "X,Y,Z[,CD]"))->type_name("X,Y,Z[,CD]");
+    cli.add_option("--env", environment_, "light the scene from an environment map (OpenEXR or Radiance HDR, "
+                                          "equirectangular, +Y up, its centre looking along +Z) by median cut into "
+                                          "--env-lights suns; the camera sees it behind the scene");
+    cli.add_option("--env-lights", environment_lights_, "suns an environment map becomes (each one a light pass)")
+        ->check(CLI::Range(1, 4096))->capture_default_str();
     cli.add_flag("--floor", floor_, "add a diffuse floor (albedo 0.8) under the model's lowest point");
     auto* look_from = cli.add_option("--look-from", look_from_, "render from a camera at X,Y,Z (default: in front "
                                                                 "of the model, above and to the right, framing it)")
@@ -157,6 +162,8 @@ class TraceCommandLine {
       const std::vector<double> v = *number_list(text, 3, 4);
       staging.points.push_back({{v[0], v[1], v[2]}, v.size() > 3 ? std::optional(v[3]) : std::nullopt});
     }
+    staging.environment = environment_;
+    staging.environment_lights = environment_lights_;
     staging.floor = floor_;
     if (!look_from_.empty()) staging.look_from = point(look_from_);
     if (!look_at_.empty()) staging.look_at = point(look_at_);
@@ -164,7 +171,7 @@ class TraceCommandLine {
     const Staging staged = stage_scene(scene, staging);
     for (const std::string& n : staged.notes) std::cerr << "note: " << scene.source << ": " << n << "\n";
     if (staged.default_light_added)
-      std::cerr << "note: choose the light with --sun X,Y,Z[,LUX] or --point X,Y,Z[,CD], or put a "
+      std::cerr << "note: choose the light with --sun X,Y,Z[,LUX], --point X,Y,Z[,CD] or --env FILE.exr, or put a "
                    "KHR_lights_punctual light in the file\n";
     if (staged.camera_added && look_from_.empty() && look_at_.empty())
       std::cerr << "note: choose the view with --look-from X,Y,Z and --look-at X,Y,Z\n";
@@ -203,7 +210,8 @@ class TraceCommandLine {
 
   std::string light_units_ = "photometric", glass_ = "auto", kernel_ = "filtered";
   std::vector<std::string> suns_, points_;
-  std::string look_from_, look_at_, camera_;
+  std::string look_from_, look_at_, camera_, environment_;
+  int environment_lights_ = kDefaultEnvironmentLights;
   double fov_ = 0.0;
   bool floor_ = false;
   int spectral_ = 0;

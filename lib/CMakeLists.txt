@@ -18,6 +18,7 @@ add_library(frustra_objects OBJECT
   src/scene_generator.cpp
   src/gltf_loader.cpp
   src/staging.cpp
+  src/environment.cpp
   src/beam_mesh.cpp
   src/bvh.cpp
   src/lights.cpp

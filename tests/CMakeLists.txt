@@ -25,7 +25,8 @@ add_executable(frustra_tests
   smooth_test.cpp
   smooth_optics_test.cpp
   staging_test.cpp
-  material_test.cpp)
+  material_test.cpp
+  environment_test.cpp)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(tinyobjloader CONFIG REQUIRED)
 # CGAL: the predicates' exact stage is checked against its exact predicate.
@@ -85,6 +86,9 @@ bad_input(point_nan "--point: expected X,Y,Z\\[,CD\\]" ${BAD}/valid_minimal.gltf
 bad_input(look_from_and_camera "--look-from excludes --camera" ${BAD}/valid_minimal.gltf -o ${OUT} --look-from 1,2,3 --camera x)
 bad_input(look_from_is_look_at "the look-from point \\(1, 2, 3\\) is the look-at point" ${BAD}/valid_minimal.gltf -o ${OUT} --look-from 1,2,3 --look-at 1,2,3)
 bad_input(fov_out_of_range "--fov" ${BAD}/valid_minimal.gltf -o ${OUT} --fov 180)
+bad_input(env_missing "does_not_exist.hdr: no such file" ${BAD}/valid_minimal.gltf -o ${OUT} --env ${BAD}/does_not_exist.hdr)
+bad_input(env_not_hdr "not an OpenEXR or Radiance HDR image" ${BAD}/valid_minimal.gltf -o ${OUT} --env ${BAD}/valid_minimal.gltf)
+bad_input(env_lights_zero "--env-lights" ${BAD}/valid_minimal.gltf -o ${OUT} --env ${PROJECT_SOURCE_DIR}/data/env/sky_32x16.hdr --env-lights 0)
 bad_input(unknown_kernel "--kernel: .*not in" ${PROJECT_SOURCE_DIR}/data/refs/s1_plane_point.gltf -o ${OUT} --kernel float)
 
 # Files without a light or a camera render: what is added is announced.
@@ -98,6 +102,8 @@ foreach(asset Avocado WaterBottle GlassBrokenWindow)
   staged(asset_${asset} "the scene has no light: added 'default sun'.*the scene has no camera: added 'staged camera'"
     ${PROJECT_SOURCE_DIR}/data/assets/${asset}/${asset}.gltf -o ${CMAKE_CURRENT_BINARY_DIR}/asset_${asset}.exr)
 endforeach()
+staged(environment "added 16 suns \\('env 1' to 'env 16'\\) cut from the environment map .*sky_32x16.hdr \\(32x16\\)"
+  ${LOADER}/no_light.gltf -o ${OUT} --env ${PROJECT_SOURCE_DIR}/data/env/sky_32x16.hdr --env-lights 16 --floor)
 staged(requested "added 'sun 1', a sun shining from \\(0, 1, 0\\) at 5000 lux.*added 'point 1', a point light at \\(0, 2, 0\\) of 10 cd.*added 'staged camera' at \\(3, 3, 3\\) aimed at \\(0, 0, 0\\), vertical field of view 50 degrees.*added a floor"
   ${LOADER}/no_light.gltf -o ${OUT} --sun 0,2,0,5000 --point 0,2,0,10 --look-from 3,3,3 --look-at 0,0,0 --fov 50 --floor)
 

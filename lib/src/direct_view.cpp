@@ -236,10 +236,16 @@ class TileView {
         Point2 c;
         const double a = area_and_centroid(part, c);
         p.rest += a;
+        p.covered += a;
         if (a > p.rest_largest) p.rest_largest = a, p.rest_point = c;
       });
       return;
     }
+    if (scene_.environment)
+      over_pixels(fragment_, [](DirectPixel& p, const Polygon2& part) {
+        Point2 c;
+        p.covered += area_and_centroid(part, c);
+      });
     if (surface_response(m, f.front) == SurfaceResponse::Absorbs) return;  // black
     if (m.emission != Spectrum(0.0))
       over_pixels(fragment_, [&](DirectPixel& p, const Polygon2& part) {

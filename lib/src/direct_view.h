@@ -30,6 +30,9 @@ struct DirectPixel {
   Spectrum exact{0.0};
   // The area of the pixel (a fraction of it) seen on surfaces left to samples.
   double rest = 0.0;
+  // The area of the pixel that sees any surface (only counted when the scene
+  // has an environment, which the rest of the pixel sees).
+  double covered = 0.0;
   // The centroid of the largest such part (pixel coordinates), for a pixel
   // whose samples all miss the rest.
   double rest_largest = 0.0;

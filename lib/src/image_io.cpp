@@ -7,6 +7,7 @@
 #include <ImfHeader.h>
 #include <ImfInputFile.h>
 #include <ImfOutputFile.h>
+#include <ImfTestFile.h>
 #include <stb_image.h>
 #include <stb_image_write.h>
 
@@ -101,6 +102,22 @@ Film read_exr(const std::string& path) {
   } catch (const std::exception& e) {
     throw IoError(path + ": cannot read OpenEXR image: " + e.what());
   }
+}
+
+Film read_hdr_image(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw IoError(path + ": no such file");
+  if (Imf::isOpenExrFile(path.c_str())) return read_exr(path);
+  if (!stbi_is_hdr(path.c_str()))
+    throw IoError(path + ": not an OpenEXR or Radiance HDR image (an environment map must be linear)");
+  int w = 0, h = 0, channels = 0;
+  float* data = stbi_loadf(path.c_str(), &w, &h, &channels, 3);
+  if (!data) throw IoError(path + ": cannot read Radiance HDR image: " + stbi_failure_reason());
+  Film film(w, h);
+  for (std::size_t i = 0; i < film.pixels.size(); ++i)
+    film.pixels[i] = Spectrum(data[3 * i], data[3 * i + 1], data[3 * i + 2]);
+  stbi_image_free(data);
+  return film;
 }
 
 void write_png(const std::string& path, const Film& film, double exposure) {

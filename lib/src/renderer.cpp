@@ -1,5 +1,7 @@
 #include "frustra/renderer.h"
 
+#include "frustra/environment.h"
+
 #include "frustra/camera.h"
 #include "direct_view.h"
 #include "frustra/tracer.h"
@@ -25,6 +27,10 @@ constexpr double kMinCameraWeight = 1e-4;
 // The camera pass works in square tiles of this many pixels a side: the
 // direct view's beams (direct_view.h), and a unit of parallel work.
 constexpr int kTile = 8;
+// A pixel's sky (the area no fragment covers, where the camera sees the
+// environment) below this fraction is the rounding of its fragments' areas,
+// not sky: the pixel stays exact.
+constexpr double kMinSkyFraction = 1e-9;
 
 // Which surface a triangle is part of, for edge sampling: its material and its
 // plane to float precision, so that a flat floor of many triangles is one
@@ -71,7 +77,7 @@ class CameraPaths {
          ++r.bounces) {
       const RayHit hit = scene_.bvh.intersect(scene_.triangles, r.ray, 0.0, 1e300, r.from);
       if (first) *first = hit, first = nullptr;
-      if (!hit) return Spectrum(0.0);
+      if (!hit) return scene_.environment ? r.weight * scene_.environment->radiance(r.ray.dir) : Spectrum(0.0);
       const Triangle& tri = scene_.triangles[hit.triangle];
       const Material& mat = scene_.materials[tri.material];
       if (r.bounces == 0 && !through_specular && mat.kind != MaterialKind::Diffuse)
@@ -194,7 +200,8 @@ Film render_camera(const Scene& scene, const FootprintIndex& footprints,
           RayHit first;
           const Spectrum l = paths.radiance({image.ray(x, y)}, signature, &first, options.specular_view);
           if (options.exact_direct_view &&
-              (!first || integrated_exactly(scene.materials[scene.triangles[first.triangle].material], first.front)))
+              (!first ? !scene.environment
+                      : integrated_exactly(scene.materials[scene.triangles[first.triangle].material], first.front)))
             continue;
           sum += l;
           if (counted++ == 0) first_signature = signature;
@@ -206,7 +213,10 @@ Film render_camera(const Scene& scene, const FootprintIndex& footprints,
     std::uint64_t tile_refined = 0, tile_exact = 0;
     for (int j = y0; j < y1; ++j)
       for (int i = x0; i < x1; ++i) {
-        const DirectPixel& d = direct[std::size_t(j - y0) * (x1 - x0) + (i - x0)];
+        DirectPixel& d = direct[std::size_t(j - y0) * (x1 - x0) + (i - x0)];
+        // What no surface covers sees the environment: left to samples too.
+        const double sky = options.exact_direct_view && scene.environment ? 1.0 - d.covered : 0.0;
+        if (sky > kMinSkyFraction) d.rest += sky;
         if (!(d.rest > 0.0)) {
           film.at(i, j) = d.exact;
           ++tile_exact;
@@ -221,10 +231,12 @@ Film render_camera(const Scene& scene, const FootprintIndex& footprints,
         }
         if (counted == 0) {
           // A sliver of the pixel every sample missed: the ray through its
-          // largest part's centroid stands for it.
+          // largest part's centroid stands for it (or, for a sliver of sky,
+          // the environment along the ray through the pixel's centre).
           std::uint64_t signature = 0;
-          rest = paths.radiance({image.ray(d.rest_point.x, d.rest_point.y)}, signature, nullptr,
-                                options.specular_view);
+          rest = d.rest_largest > 0.0 ? paths.radiance({image.ray(d.rest_point.x, d.rest_point.y)}, signature,
+                                                       nullptr, options.specular_view)
+                                      : scene.environment->radiance(image.ray(i + 0.5, j + 0.5).dir);
           ++tile_samples;
         }
         film.at(i, j) = d.exact + rest * d.rest;

@@ -1,6 +1,8 @@
 #include "frustra/staging.h"
 
+#include "frustra/environment.h"
 #include "frustra/errors.h"
+#include "frustra/image_io.h"
 #include "text.h"
 
 #include <cmath>
@@ -41,16 +43,17 @@ class Stager {
   }
 
   Staging run() {
-    const bool had_lights = !scene_.lights.empty();
+    file_lights_ = scene_.lights.size();
+    const bool had_lights = file_lights_ > 0;
     for (std::size_t i = 0; i < options_.suns.size(); ++i)
       add_sun(options_.suns[i], "sun " + std::to_string(i + 1), "added");
     for (std::size_t i = 0; i < options_.points.size(); ++i) add_point(options_.points[i], i + 1);
+    if (!options_.environment.empty()) add_environment();
     if (scene_.lights.empty()) {
       out_.default_light_added = true;
       add_sun({kDefaultSunTowards, std::nullopt}, "default sun", "the scene has no light: added");
-    } else if (had_lights && (!options_.suns.empty() || !options_.points.empty())) {
-      out_.notes.push_back("the lights asked for shine beside the file's own " +
-                           std::to_string(scene_.lights.size() - options_.suns.size() - options_.points.size()));
+    } else if (had_lights && scene_.lights.size() > file_lights_) {
+      out_.notes.push_back("the lights asked for shine beside the file's own " + std::to_string(file_lights_));
     }
     if (scene_.cameras.empty() || options_.look_from || options_.look_at) add_camera();
     if (options_.floor) add_floor();
@@ -108,6 +111,22 @@ class Stager {
                          (r.intensity ? "" : " (a white surface at the model's centre facing it has radiance 1)"));
   }
 
+  void add_environment() {
+    if (options_.environment_lights < 1) throw SceneError("the number of environment lights must be at least 1");
+    auto map = std::make_shared<const EnvironmentMap>(read_hdr_image(options_.environment), options_.environment);
+    const std::vector<Light> lights = map->median_cut(options_.environment_lights);
+    if (lights.empty()) throw SceneError(options_.environment + ": the environment map is black: it lights nothing");
+    Spectrum total(0.0);
+    for (const Light& l : lights) total += l.intensity;
+    scene_.lights.insert(scene_.lights.end(), lights.begin(), lights.end());
+    scene_.environment = map;
+    out_.notes.push_back("added " + std::to_string(lights.size()) + " suns ('env 1' to 'env " +
+                         std::to_string(lights.size()) + "') cut from the environment map " + options_.environment +
+                         " (" + std::to_string(map->width()) + "x" + std::to_string(map->height()) +
+                         "), carrying " + short_number(sum(total) / 3.0) +
+                         " W/m^2 per band in all; the camera sees the map behind the scene");
+  }
+
   void add_camera() {
     const double yfov = options_.yfov.value_or(kDefaultYfov);
     if (!(yfov > 0.0 && yfov < kPi)) throw SceneError("the camera's field of view must lie in (0, 180) degrees");
@@ -156,6 +175,7 @@ class Stager {
   const StagingOptions& options_;
   Model model_;
   double to_watts_ = 1.0;
+  std::size_t file_lights_ = 0;
   Staging out_;
 };
 

@@ -16,6 +16,10 @@ namespace frustra {
 FRUSTRA_API void write_exr(const std::string& path, const Film& film);
 FRUSTRA_API Film read_exr(const std::string& path);
 
+// A high-dynamic-range image: OpenEXR (.exr) or Radiance RGBE (.hdr), linear.
+// Throws IoError naming the file when it is neither or cannot be read.
+FRUSTRA_API Film read_hdr_image(const std::string& path);
+
 // 8-bit sRGB PNG preview: radiance times 2^exposure, sRGB transfer curve.
 FRUSTRA_API void write_png(const std::string& path, const Film& film, double exposure = 0.0);
 

@@ -22,6 +22,8 @@
 
 namespace frustra {
 
+class EnvironmentMap;
+
 enum class MaterialKind { Diffuse, Mirror, Glass };
 
 struct FRUSTRA_API Material {
@@ -107,6 +109,9 @@ struct FRUSTRA_API Scene {
   // The unit vertex normals of smooth triangles (Triangle::shading), in world
   // space, on the side of each triangle's front.
   std::vector<std::array<Vec3, 3>> vertex_normals;
+  // The environment the lights were cut from (environment.h), seen by camera
+  // rays that leave the scene; none: they see black.
+  std::shared_ptr<const EnvironmentMap> environment;
   std::size_t degenerate_triangles = 0;  // zero-area triangles left out
   std::vector<std::string> warnings;     // what was ignored or assumed while loading
   Bvh bvh;

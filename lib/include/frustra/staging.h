@@ -5,6 +5,8 @@
 // silently.
 //
 // The rules (glTF: +Y is up, an asset's front faces +Z):
+//  - an environment map asked for: its median-cut suns (environment.h), and
+//    the map behind the scene for the camera;
 //  - no light in the file and none asked for: one sun shining from
 //    kDefaultSunTowards with kDefaultIrradiance;
 //  - no camera in the file, or a look-from or look-at point asked for: a
@@ -61,9 +63,16 @@ struct FRUSTRA_API PointRequest {
   std::optional<double> intensity;
 };
 
+// The number of directional lights an environment map becomes by default.
+inline constexpr int kDefaultEnvironmentLights = 64;
+
 struct FRUSTRA_API StagingOptions {
   std::vector<SunRequest> suns;
   std::vector<PointRequest> points;
+  // An environment map (OpenEXR or Radiance HDR, environment.h) to light the
+  // scene by median cut into this many suns, and to be seen behind it.
+  std::string environment;
+  int environment_lights = kDefaultEnvironmentLights;
   LightUnits light_units = LightUnits::Photometric;  // how the requests' numbers are read
   bool floor = false;
   std::optional<Vec3> look_from, look_at;
@@ -79,7 +88,8 @@ struct FRUSTRA_API Staging {
 // Adds to `scene` (a loaded scene) what `options` ask for and what it lacks by
 // the rules above, and finalises it. Throws SceneError for a request that
 // cannot be met (a zero sun direction, a look-from point equal to the look-at
-// point, a number that is not finite).
+// point, a number that is not finite, a black environment map) and IoError
+// for an environment map that cannot be read.
 FRUSTRA_API Staging stage_scene(Scene& scene, const StagingOptions& options);
 
 // The model's bounds: every triangle's vertices (empty for a scene without
