@@ -115,7 +115,6 @@ TEST(Materials, TexturedMetalnessRoughnessAndTransmissionAreReadByTheirMeans) {
   EXPECT_TRUE(any_warning(s, "('nearly_smooth_mirror'): roughness 0.05 is rendered perfectly smooth"));
   EXPECT_EQ(s.materials[4].kind, MaterialKind::Diffuse);
   EXPECT_TRUE(any_warning(s, "('rough_mirror'): rough or partial metal/glass (roughness 0.2"));
-  EXPECT_TRUE(any_warning(s, "('masked'): alphaMode MASK is not honoured yet"));
   EXPECT_TRUE(any_warning(s, "('masked'): normalTexture is ignored"));
   EXPECT_TRUE(any_warning(s, "('masked'): occlusionTexture is ignored"));
 }
@@ -149,6 +148,98 @@ TEST(Materials, GlassTintsWhatItTransmitsByItsBaseColour) {
   // Absorbed: the tint's complement of the transmitted light over the sheet's 4 m^2.
   const Spectrum absorbed = (Spectrum(1.0) - s.materials[glass].base_color) * (4.0 * (1.0 - reflectance));
   EXPECT_NEAR(sum(e.absorbed), sum(absorbed), 1e-12 * sum(absorbed));
+}
+
+// data/loader/masked_quad.gltf: a white quad at y = 1 over a white floor,
+// alphaMode MASK with an alpha texture solid where z < 0 (v < 0.5) and a hole
+// elsewhere; sun straight down. Each of the quad's triangles meets its
+// coverage's share of the light (1/4 and 3/4 of their areas are solid) and
+// passes the rest to the floor, uniformly; the camera sees the quad where the
+// mask is solid and the floor through its holes.
+TEST(Materials, AlphaMaskPassesTheHolesShareOfTheLight) {
+  Scene s = load_gltf(data_dir() + "/loader/masked_quad.gltf");
+  StagingOptions sun;
+  sun.suns.push_back({Vec3(0, 1, 0), std::nullopt});
+  stage_scene(s, sun);
+  ASSERT_EQ(s.triangles.size(), 4u);
+  ASSERT_TRUE(s.materials[0].masked);
+  // Triangle 0 covers uv with v >= u, triangle 1 v <= u.
+  EXPECT_NEAR(s.triangles[0].coverage, 0.25, 1.0 / 16);
+  EXPECT_NEAR(s.triangles[1].coverage, 0.75, 1.0 / 16);
+  EXPECT_EQ(s.triangles[2].coverage, 1.0);
+  TraceOptions t;
+  t.bands = Bands::rgb();
+  const LightTransport transport = trace_lights(s, t);
+  const LedgerEntry e = transport.ledger.total();
+  EXPECT_LE(e.rel_imbalance(), 1e-12);
+  EXPECT_NEAR(e.deposited.x, kPi * 36.0, 1e-9 * kPi * 36.0);  // all of it lands, on the quad or the floor
+  const FootprintIndex index(transport.footprints, s.triangles);
+  auto floor_at = [&](double x, double z) {
+    const Vec3 p(x, 0.0, z);
+    for (int k = 2; k < 4; ++k) {
+      const Vec3 b = s.triangles[k].barycentric(p);
+      if (b.x > 0 && b.y > 0 && b.z > 0) return index.irradiance(s, k, p, true).x;
+    }
+    return -1.0;
+  };
+  EXPECT_NEAR(floor_at(-0.5, 0.5), kPi * (1.0 - s.triangles[0].coverage), 1e-12);
+  EXPECT_NEAR(floor_at(0.5, -0.5), kPi * (1.0 - s.triangles[1].coverage), 1e-12);
+  EXPECT_NEAR(floor_at(2.0, 2.5), kPi, 1e-12);
+  // The quad's own footprint keeps the sun's irradiance, seen where it is solid.
+  EXPECT_NEAR(index.irradiance(s, 0, Vec3(-0.6, 1.0, -0.2), true).x, kPi, 1e-12);
+
+  RenderOptions r;
+  r.width = 128;
+  r.bands = Bands::rgb();
+  const Film film = render_camera(s, index, r);
+  const ImagePlane plane(s.camera(), film.width, film.height);
+  auto seen = [&](const Vec3& p) {
+    const glm::dvec2 q = plane.point(p);
+    return film.at(int(q.x), int(q.y)).x;
+  };
+  EXPECT_NEAR(seen({0.3, 1.0, -0.5}), 1.0, 1e-12);                               // solid: the quad
+  EXPECT_NEAR(seen({-0.5, 1.0, 0.5}), 1.0 - s.triangles[0].coverage, 1e-12);     // a hole: the floor
+  EXPECT_NEAR(seen({0.7, 1.0, 0.3}), 1.0 - s.triangles[1].coverage, 1e-12);
+}
+
+// data/loader/vertex_colors.gltf: a quad whose corners are coloured red,
+// green, blue and white (COLOR_0, normalized bytes) times a base colour of
+// (1, 0.5, 1), in sunlight straight down: the camera sees the colours
+// interpolated across each triangle, times the base colour.
+TEST(Materials, VertexColoursMultiplyTheBaseColour) {
+  Scene s = load_gltf(data_dir() + "/loader/vertex_colors.gltf");
+  StagingOptions sun;
+  sun.suns.push_back({Vec3(0, 1, 0), std::nullopt});
+  stage_scene(s, sun);
+  ASSERT_EQ(s.triangles.size(), 2u);
+  EXPECT_TRUE(s.materials[std::size_t(s.triangles[0].material)].vertex_colored);
+  TraceOptions t;
+  t.bands = Bands::rgb();
+  const LightTransport transport = trace_lights(s, t);
+  const FootprintIndex index(transport.footprints, s.triangles);
+  RenderOptions r;
+  r.width = 96;
+  r.bands = Bands::rgb();
+  const Film film = render_camera(s, index, r);
+  const ImagePlane plane(s.camera(), film.width, film.height);
+  const Spectrum corner[4] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 1}};
+  const Vec3 at[4] = {{-1, 0, -1}, {-1, 0, 1}, {1, 0, 1}, {1, 0, -1}};
+  // Points inside each triangle by their barycentric coordinates; the image
+  // is a box filter over the pixel, exact for a linear colour.
+  const int tri[2][3] = {{0, 1, 2}, {0, 2, 3}};
+  for (int k = 0; k < 2; ++k)
+    for (const Vec3& b : {Vec3(0.2, 0.3, 0.5), Vec3(0.6, 0.2, 0.2), Vec3(1.0 / 3.0)}) {
+      const int* v = tri[k];
+      const Vec3 p = at[v[0]] * b.x + at[v[1]] * b.y + at[v[2]] * b.z;
+      const glm::dvec2 q = plane.point(p);
+      // The pixel's centre's colour: the image plane maps the floor affinely.
+      const Vec3 centre = plane.ray(std::floor(q.x) + 0.5, std::floor(q.y) + 0.5).dir;
+      const Vec3 x = s.camera().position + centre * (-s.camera().position.y / centre.y);
+      const Vec3 bc = s.triangles[std::size_t(k)].barycentric(x);
+      const Spectrum want = (corner[v[0]] * bc.x + corner[v[1]] * bc.y + corner[v[2]] * bc.z) * Spectrum(1, 0.5, 1);
+      const Spectrum seen = film.at(int(q.x), int(q.y));
+      for (int c = 0; c < 3; ++c) EXPECT_NEAR(seen[c], want[c], 1e-9) << p.x << ", " << p.z;
+    }
 }
 
 }  // namespace

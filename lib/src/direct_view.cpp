@@ -291,8 +291,10 @@ class TileView {
 
 bool integrated_exactly(const Material& material, bool front) {
   switch (surface_response(material, front)) {
-    case SurfaceResponse::Absorbs: return true;  // black
-    case SurfaceResponse::Diffuse: return !material.base_color_texture && !material.emissive_texture;
+    case SurfaceResponse::Absorbs: return !material.masked;  // black, unless seen through
+    case SurfaceResponse::Diffuse:
+      return !material.base_color_texture && !material.emissive_texture && !material.masked &&
+             !material.vertex_colored;
     default: return false;
   }
 }

@@ -132,6 +132,9 @@ class Loader {
   void load_camera(int camera, const Mat4& world, int node);
   void instance_light(int light, const Mat4& world, int node);
   Vec3 finite_point(const Vec3& p, const std::string& element) const;
+  double mask_coverage(const Triangle& t, const Material& m) const;
+  // The copy of material `material` for triangles with vertex colours.
+  int vertex_colored(int material);
 
   const tinygltf::Model* m_ = nullptr;
   std::string name_;
@@ -142,6 +145,8 @@ class Loader {
   std::vector<Light> light_defs_;
   int default_material_ = -1;
   bool quantized_ = false;  // KHR_mesh_quantization is required: integer attributes allowed
+  std::size_t masked_out_ = 0;  // triangles wholly masked out, left out
+  std::map<int, int> vertex_colored_;  // material -> its copy for vertex-coloured triangles
   std::map<std::pair<int, bool>, int> textures_;  // (glTF texture, sRGB) -> Scene::textures
   std::map<int, int> texcoord_;  // textured material -> the TEXCOORD set its textures use
 };
@@ -333,8 +338,9 @@ void Loader::check_attribute_type(int accessor, const std::string& attribute, co
   const int type = a.componentType;
   if (type == TINYGLTF_COMPONENT_TYPE_FLOAT) return;
   const bool texcoord = attribute.rfind("TEXCOORD_", 0) == 0;
-  // Core glTF: texture coordinates may be normalized unsigned bytes or shorts.
-  if (texcoord && a.normalized &&
+  // Core glTF: texture coordinates and colours may be normalized unsigned
+  // bytes or shorts.
+  if ((texcoord || attribute.rfind("COLOR_", 0) == 0) && a.normalized &&
       (type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE || type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT))
     return;
   const bool integer = type == TINYGLTF_COMPONENT_TYPE_BYTE || type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ||
@@ -421,8 +427,16 @@ int Loader::texture(int index, const std::string& element, bool srgb) {
   for (int c = 0; c < 256; ++c) linear[c] = srgb ? srgb_to_linear(c / 255.0) : c / 255.0;
   const std::vector<unsigned char>& px = image.rgba;
   t.texels.resize(std::size_t(t.width) * t.height);
-  for (std::size_t i = 0; i < t.texels.size(); ++i)
+  bool translucent = false;
+  for (std::size_t i = 0; i < t.texels.size(); ++i) {
     t.texels[i] = {linear[px[4 * i]], linear[px[4 * i + 1]], linear[px[4 * i + 2]]};
+    translucent |= px[4 * i + 3] != 255;
+  }
+  // Alpha is linear in glTF; kept only where it says something.
+  if (translucent) {
+    t.alpha.resize(t.texels.size());
+    for (std::size_t i = 0; i < t.alpha.size(); ++i) t.alpha[i] = px[4 * i + 3] / 255.0;
+  }
   if (src.sampler >= 0) {
     if (std::size_t(src.sampler) >= m_->samplers.size())
       fail(tex, "sampler " + std::to_string(src.sampler) + " does not exist");
@@ -609,8 +623,26 @@ void Loader::load_materials() {
       warn(named + ": normalTexture is ignored (frustra follows the vertex normals, not a normal map)");
     if (src.occlusionTexture.index >= 0)
       warn(named + ": occlusionTexture is ignored (frustra's shadows are exact; baked occlusion would darken them twice)");
-    if (src.alphaMode == "MASK" || src.alphaMode == "BLEND")
-      warn(named + ": alphaMode " + src.alphaMode + " is not honoured yet: the surface is opaque");
+    if (src.alphaMode == "MASK" || src.alphaMode == "BLEND") {
+      mat.alpha = bc.size() >= 4 ? bc[3] : 1.0;
+      if (!(mat.alpha >= 0.0 && mat.alpha <= 1.0)) fail(element, "baseColorFactor's alpha must be in [0, 1]");
+      mat.alpha_cutoff = src.alphaMode == "MASK" ? src.alphaCutoff : 0.5;
+      if (!(mat.alpha_cutoff >= 0.0) || !std::isfinite(mat.alpha_cutoff))
+        fail(element, "alphaCutoff must be a finite number >= 0");
+      if (src.alphaMode == "BLEND")
+        warn(named + ": alphaMode BLEND is rendered as MASK at alpha 0.5 (a surface is there or not: frustra "
+             "does not blend)");
+      if (pbr.baseColorTexture.index >= 0) {
+        mat.masked = true;
+        mat.alpha_texture = texture_ref(pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord,
+                                        pbr.baseColorTexture.extensions, element + ".baseColorTexture", true, index);
+      } else {
+        // One alpha for the whole surface: there everywhere, or nowhere.
+        mat.masked = mat.alpha < mat.alpha_cutoff;
+      }
+    } else if (src.alphaMode != "OPAQUE" && !src.alphaMode.empty()) {
+      fail(element, "alphaMode '" + src.alphaMode + "' is not OPAQUE, MASK or BLEND");
+    }
 
     scene_.materials.push_back(mat);
   }
@@ -653,6 +685,43 @@ Mat4 local_transform(const tinygltf::Node& n) {
     t = t * glm::mat4_cast(glm::dquat(n.rotation[3], n.rotation[0], n.rotation[1], n.rotation[2]));
   if (n.scale.size() == 3) t = glm::scale(t, Vec3(n.scale[0], n.scale[1], n.scale[2]));
   return t;
+}
+
+int Loader::vertex_colored(int material) {
+  if (auto it = vertex_colored_.find(material); it != vertex_colored_.end()) return it->second;
+  Material copy = scene_.materials[std::size_t(material)];
+  copy.vertex_colored = true;
+  const int id = int(scene_.materials.size());
+  scene_.materials.push_back(copy);
+  if (auto set = texcoord_.find(material); set != texcoord_.end()) texcoord_[id] = set->second;
+  vertex_colored_[material] = id;
+  return id;
+}
+
+// The share of triangle t that its material's alpha mask keeps: its mask at
+// the centroids of the n^2 equal triangles of its regular subdivision, n
+// about two per texel across (kMinMaskLattice to kMaxMaskLattice). An estimate, as the
+// light pass needs one number per triangle; the camera reads the mask itself.
+constexpr int kMinMaskLattice = 16, kMaxMaskLattice = 256;
+
+double Loader::mask_coverage(const Triangle& t, const Material& m) const {
+  if (!m.alpha_texture) return m.alpha >= m.alpha_cutoff ? 1.0 : 0.0;
+  const Texture& tex = scene_.textures[std::size_t(m.alpha_texture.texture)];
+  const glm::dvec2 a = m.alpha_texture.map(t.uv[0]), ab = m.alpha_texture.map(t.uv[1]) - a,
+                   ac = m.alpha_texture.map(t.uv[2]) - a;
+  const double texels = 0.5 * std::abs(ab.x * ac.y - ab.y * ac.x) * tex.width * tex.height;
+  const int n = std::clamp(int(std::ceil(2.0 * std::sqrt(2.0 * texels))), kMinMaskLattice, kMaxMaskLattice);
+  std::size_t kept = 0, total = 0;
+  auto at = [&](double u, double v) {
+    ++total;
+    kept += m.alpha * tex.sample_alpha(a + ab * (u / n) + ac * (v / n)) >= m.alpha_cutoff;
+  };
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; i + j < n; ++j) {
+      at(i + 1.0 / 3.0, j + 1.0 / 3.0);
+      if (i + j < n - 1) at(i + 2.0 / 3.0, j + 2.0 / 3.0);
+    }
+  return double(kept) / double(total);
 }
 
 Vec3 Loader::finite_point(const Vec3& p, const std::string& element) const {
@@ -828,8 +897,27 @@ void Loader::load_mesh(int mesh, const Mat4& world, int node) {
       for (double u : uvs)
         if (!std::isfinite(u)) fail(element + "." + set, "has a NaN or infinite coordinate");
     }
-    if (prim.attributes.count("COLOR_0"))
-      warn(element + ": COLOR_0 (vertex colours) is not honoured yet: the material's base colour is used");
+    // Vertex colours (COLOR_0, linear RGB or RGBA) multiply a diffuse base
+    // colour; triangles that have them get a copy of their material that
+    // says so, so that the camera knows their albedo varies.
+    std::vector<double> colors;
+    int color_components = 0;
+    if (auto cit = prim.attributes.find("COLOR_0"); cit != prim.attributes.end()) {
+      if (scene_.materials[material].kind != MaterialKind::Diffuse) {
+        warn(element + ": COLOR_0 is honoured on diffuse surfaces only; this mirror or glass ignores it");
+      } else {
+        std::size_t ncol;
+        check_attribute_type(cit->second, "COLOR_0", element);
+        colors = read_accessor(cit->second, element + ".COLOR_0", color_components, ncol);
+        if ((color_components != 3 && color_components != 4) || ncol != nverts)
+          fail(element + ".COLOR_0", "must be VEC3 or VEC4 with one per vertex");
+        for (double c : colors)
+          if (!(c >= 0.0 && c <= 1.0)) fail(element + ".COLOR_0", "has a component outside [0, 1]");
+        if (color_components == 4 && scene_.materials[material].masked)
+          warn(element + ".COLOR_0: its alpha is not part of the alpha mask");
+        material = vertex_colored(material);
+      }
+    }
     // Vertex normals, in world space (by the inverse transpose), unit; a
     // normal that is not finite or has no length is none.
     std::vector<Vec3> normals;
@@ -856,12 +944,29 @@ void Loader::load_mesh(int mesh, const Mat4& world, int node) {
         std::swap(tri.v[1], tri.v[2]);
         std::swap(tri.uv[1], tri.uv[2]);
       }
+      if (!colors.empty()) {
+        std::array<Spectrum, 3> c;
+        for (int k = 0; k < 3; ++k) {
+          const std::size_t at = t[k] * std::size_t(color_components);
+          c[k] = {colors[at], colors[at + 1], colors[at + 2]};
+        }
+        if (flip) std::swap(c[1], c[2]);
+        tri.colors = int(scene_.vertex_colors.size());
+        scene_.vertex_colors.push_back(c);
+      }
       tri.material = material;
       tri.mesh = mesh;
       tri.primitive = int(pi);
       if (collinear(tri.v[0], tri.v[1], tri.v[2])) {
         ++scene_.degenerate_triangles;
         continue;
+      }
+      if (scene_.materials[material].masked) {
+        tri.coverage = mask_coverage(tri, scene_.materials[material]);
+        if (tri.coverage == 0.0) {
+          ++masked_out_;
+          continue;
+        }
       }
       if (!normals.empty()) {
         const std::array<Vec3, 3> n = {normals[t[0]], normals[t[1]], normals[t[2]]};
@@ -921,6 +1026,9 @@ Scene Loader::load(const tinygltf::Model& model, const std::string& reader_warni
   for (int r : roots) visit(r, Mat4(1.0), path);
   if (scene_.degenerate_triangles > 0)
     warn(std::to_string(scene_.degenerate_triangles) + " zero-area triangles are left out of the light pass");
+  if (masked_out_ > 0)
+    warn(std::to_string(masked_out_) + " triangles wholly masked out (alpha below their material's alphaCutoff) "
+         "are left out");
   scene_.finalise();
   return std::move(scene_);
 }

@@ -24,6 +24,9 @@ namespace {
 // branches whose weight falls below kMinCameraWeight; what lies beyond is black.
 constexpr int kMaxCameraBounces = 16;
 constexpr double kMinCameraWeight = 1e-4;
+// Holes of alpha masks a camera ray passes through (layers of leaves) before
+// it counts as blocked.
+constexpr int kMaxHoles = 64;
 // The camera pass works in square tiles of this many pixels a side: the
 // direct view's beams (direct_view.h), and a unit of parallel work.
 constexpr int kTile = 8;
@@ -73,6 +76,7 @@ class CameraPaths {
   // or glass brings nothing (RenderOptions::specular_view).
   Spectrum radiance(CameraRay r, std::uint64_t& signature, RayHit* first = nullptr,
                     bool through_specular = true) const {
+    int holes = 0;
     for (; r.bounces <= kMaxCameraBounces && std::max({r.weight.x, r.weight.y, r.weight.z}) >= kMinCameraWeight;
          ++r.bounces) {
       const RayHit hit = scene_.bvh.intersect(scene_.triangles, r.ray, 0.0, 1e300, r.from);
@@ -80,6 +84,15 @@ class CameraPaths {
       if (!hit) return scene_.environment ? r.weight * scene_.environment->radiance(r.ray.dir) : Spectrum(0.0);
       const Triangle& tri = scene_.triangles[hit.triangle];
       const Material& mat = scene_.materials[tri.material];
+      if (mat.masked && !scene_.opaque_at(hit.triangle, r.ray.origin + r.ray.dir * hit.t)) {
+        // A hole of an alpha mask: on through it, not a bounce.
+        signature = signature * 0x100000001b3ull + ~surface_key(tri);
+        if (++holes > kMaxHoles) return Spectrum(0.0);
+        r.ray.origin += r.ray.dir * hit.t;
+        r.from = hit.triangle;
+        --r.bounces;
+        continue;
+      }
       if (r.bounces == 0 && !through_specular && mat.kind != MaterialKind::Diffuse)
         return Spectrum(0.0);  // black, and alike all over
       signature = signature * 0x100000001b3ull + surface_key(tri);

@@ -94,7 +94,26 @@ Spectrum textured(const std::vector<Texture>& textures, const Triangle& t, const
 Spectrum Scene::albedo(int tri, const Vec3& x) const {
   const Triangle& t = triangles[tri];
   const Material& m = materials[t.material];
-  return textured(textures, t, x, m.base_color, m.base_color_texture);
+  Spectrum a = textured(textures, t, x, m.base_color, m.base_color_texture);
+  if (t.colors >= 0) {
+    const std::array<Spectrum, 3>& c = vertex_colors[std::size_t(t.colors)];
+    const Vec3 b = t.barycentric(x);
+    a *= c[0] * b[0] + c[1] * b[1] + c[2] * b[2];
+  }
+  return a;
+}
+
+bool Scene::opaque_at(int tri, const Vec3& x) const {
+  const Triangle& t = triangles[tri];
+  const Material& m = materials[t.material];
+  if (!m.masked) return true;
+  double a = m.alpha;
+  if (m.alpha_texture) {
+    const Vec3 b = t.barycentric(x);
+    const glm::dvec2 uv = t.uv[0] * b[0] + t.uv[1] * b[1] + t.uv[2] * b[2];
+    a *= textures[std::size_t(m.alpha_texture.texture)].sample_alpha(m.alpha_texture.map(uv));
+  }
+  return a >= m.alpha_cutoff;
 }
 
 Spectrum Scene::emission(int tri, const Vec3& x) const {

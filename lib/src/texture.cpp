@@ -41,19 +41,35 @@ double srgb_to_linear(double c) {
   return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
 }
 
-Spectrum Texture::sample(const Vec2& uv) const {
-  if (width <= 0 || height <= 0) return Spectrum(1.0);
+namespace {
+
+// The value of `values` (one per texel) at uv, by the texture's wrap modes
+// and filter.
+template <typename T>
+T filtered(const Texture& t, const std::vector<T>& values, const Vec2& uv) {
   auto at = [&](int x, int y) {
-    return texels[std::size_t(wrap(y, height, wrap_t)) * width + wrap(x, width, wrap_s)];
+    return values[std::size_t(wrap(y, t.height, t.wrap_t)) * t.width + wrap(x, t.width, t.wrap_s)];
   };
-  const double x = uv.x * width, y = uv.y * height;
-  if (nearest) return at(texel_floor(x), texel_floor(y));
+  const double x = uv.x * t.width, y = uv.y * t.height;
+  if (t.nearest) return at(texel_floor(x), texel_floor(y));
   // Bilinear between the four nearest texel centres ((i + 0.5) / width).
   const double fx = x - 0.5, fy = y - 0.5;
   const int x0 = texel_floor(fx), y0 = texel_floor(fy);
   const double tx = std::isfinite(fx) ? fx - std::floor(fx) : 0.0, ty = std::isfinite(fy) ? fy - std::floor(fy) : 0.0;
   return (at(x0, y0) * (1 - tx) + at(x0 + 1, y0) * tx) * (1 - ty) +
          (at(x0, y0 + 1) * (1 - tx) + at(x0 + 1, y0 + 1) * tx) * ty;
+}
+
+}  // namespace
+
+Spectrum Texture::sample(const Vec2& uv) const {
+  if (width <= 0 || height <= 0) return Spectrum(1.0);
+  return filtered(*this, texels, uv);
+}
+
+double Texture::sample_alpha(const Vec2& uv) const {
+  if (width <= 0 || height <= 0 || alpha.empty()) return 1.0;
+  return filtered(*this, alpha, uv);
 }
 
 }  // namespace frustra

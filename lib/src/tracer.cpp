@@ -681,25 +681,52 @@ class LightPass {
   // the beam's footprint on the triangle: the last draft if that is on the
   // same side of it). `whole` is the fraction of its uncut fragment that the
   // piece is (see admit).
+  // A triangle with holes (an alpha mask) meets only its coverage's share of
+  // the light: the rest passes on undeviated (pass_through). Its footprint
+  // keeps the beam's irradiance, which the camera shows only where the mask
+  // is solid: the two shares agree with the ledger on average.
   void book_fragment(const FragmentHit& hit, ConvexPolygon& piece, const Spectrum& flux, double whole,
                      SplitSink& sink) {
     const Material& mat = hit.material;
+    const double c = hit.tri.coverage;
+    if (c < 1.0) pass_through(hit, piece, flux * (1.0 - c), whole, sink);
     switch (surface_response(mat, hit.front)) {
       case SurfaceResponse::Absorbs:
-        sink.absorb(flux);
+        sink.absorb(flux * c);
         return;
       case SurfaceResponse::Mirror:
-        sink.absorb(flux * (Spectrum(1.0) - mat.base_color));
-        reflect(hit, piece, mat.base_color, flux, whole, 0, sink);
+        sink.absorb(flux * c * (Spectrum(1.0) - mat.base_color));
+        reflect(hit, piece, mat.base_color * c, flux, whole, 0, sink);
         return;
       case SurfaceResponse::Dielectric:
+        if (c < 1.0) {
+          const FragmentHit covered{hit.beam, hit.triangle, hit.tri, hit.material, hit.front, hit.at, hit.scale * c};
+          return split_by_glass(covered, piece, whole, sink);
+        }
         split_by_glass(hit, piece, whole, sink);
         return;
       case SurfaceResponse::Diffuse:
-        sink.deposit(flux);
+        sink.deposit(flux * c);
         draft_footprint(hit, std::move(piece), sink);
         return;
     }
+  }
+
+  // The share of a fragment's light that passes through its triangle's holes:
+  // a child from the same apex, with the same rays, in the same medium, beyond
+  // the triangle's plane.
+  void pass_through(const FragmentHit& hit, const ConvexPolygon& piece, const Spectrum& kept, double whole,
+                    SplitSink& sink) const {
+    const Beam& beam = hit.beam;
+    if (!admit(beam, kept, whole, sink)) return;
+    RayAt ray_at;
+    if (!beam.rays.empty()) ray_at = [&](const Vec3& q) -> std::optional<Vec3> { return hit.incoming(q); };
+    std::optional<Beam> child = make_child(hit, BeamKind::Refracted, beam.apex, beam.converging, piece, beam.axis,
+                                           kept, whole, ray_at, sink.out.stats.inside_out);
+    if (!child) return sink.cull(kept);
+    child->medium = beam.medium;
+    sink.spawned(*child);
+    sink.children.push_back(std::move(*child));
   }
 
   void draft_footprint(const FragmentHit& hit, ConvexPolygon&& piece, SplitSink& sink) const {

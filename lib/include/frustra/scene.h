@@ -35,6 +35,15 @@ struct FRUSTRA_API Material {
   TextureRef base_color_texture;  // diffuse only: albedo = base_color * texel
   Spectrum emission{0.0};         // emitted radiance seen by the camera, W/(m^2 sr)
   TextureRef emissive_texture;    // emission = emission * texel
+  // glTF's alphaMode MASK (and BLEND, read as MASK): the surface is there
+  // where alpha (baseColorFactor's times its texture's) is at least the
+  // cutoff, a hole elsewhere. The camera sees the mask per sample; the light
+  // pass passes each triangle's hole share of its light on (Triangle::coverage).
+  bool masked = false;
+  bool vertex_colored = false;  // its triangles' COLOR_0 multiplies base_color
+  double alpha = 1.0;
+  double alpha_cutoff = 0.5;
+  TextureRef alpha_texture;
   double ior = 1.5;         // at the d line (587.6 nm) when dispersive
   double dispersion = 0.0;  // KHR_materials_dispersion: 20 / Abbe number; 0 = none
   bool double_sided = false;
@@ -109,6 +118,8 @@ struct FRUSTRA_API Scene {
   // The unit vertex normals of smooth triangles (Triangle::shading), in world
   // space, on the side of each triangle's front.
   std::vector<std::array<Vec3, 3>> vertex_normals;
+  // The vertex colours (COLOR_0) of triangles that have them (Triangle::colors).
+  std::vector<std::array<Spectrum, 3>> vertex_colors;
   // The environment the lights were cut from (environment.h), seen by camera
   // rays that leave the scene; none: they see black.
   std::shared_ptr<const EnvironmentMap> environment;
@@ -129,10 +140,14 @@ struct FRUSTRA_API Scene {
   Vec3 shading_normal(int tri, const Vec3& x) const;
   // For a smooth triangle, the same before it is renormalised: linear in x.
   Vec3 interpolated_normal(int tri, const Vec3& x) const;
-  // The albedo of triangle `tri` at its point x: base colour times texture.
+  // The albedo of triangle `tri` at its point x: base colour times texture
+  // times its vertex colours interpolated.
   Spectrum albedo(int tri, const Vec3& x) const;
   // The radiance triangle `tri` emits at its point x: emission times texture.
   Spectrum emission(int tri, const Vec3& x) const;
+  // Whether triangle `tri` is there at its point x: not a hole of its
+  // material's alpha mask.
+  bool opaque_at(int tri, const Vec3& x) const;
   // The camera whose name or node name is `name`, or the first one; throws
   // SceneError when there is none.
   const Camera& camera(const std::string& name = {}) const;

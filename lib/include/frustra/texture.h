@@ -24,6 +24,7 @@ struct FRUSTRA_API Texture {
   std::string name;
   int width = 0, height = 0;
   std::vector<Spectrum> texels;  // linear, row 0 at the top (v = 0)
+  std::vector<double> alpha;     // the alpha channel, where a material masks by it (else empty)
   Wrap wrap_s = Wrap::Repeat, wrap_t = Wrap::Repeat;
   // glTF's magFilter: NEAREST picks the texel under uv, otherwise bilinear.
   // There are no mipmaps: the camera pass's samples per pixel do the
@@ -32,6 +33,8 @@ struct FRUSTRA_API Texture {
 
   // The linear colour at uv (u to the right, v down, [0, 1] across the image).
   Spectrum sample(const Vec2& uv) const;
+  // The alpha at uv, filtered alike (1 without an alpha channel).
+  double sample_alpha(const Vec2& uv) const;
 };
 
 // A material's use of a texture: which one, and KHR_texture_transform's

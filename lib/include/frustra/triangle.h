@@ -21,6 +21,12 @@ struct FRUSTRA_API Triangle {
   // Index into Scene::vertex_normals of its shading normals, or -1 when it is
   // flat (its geometric normal everywhere).
   int shading = -1;
+  // The share of its area that is surface, not a hole of its material's
+  // alpha mask (1 unmasked): the share of the light reaching it that meets
+  // it; the rest passes on undeviated.
+  double coverage = 1.0;
+  // Index into Scene::vertex_colors of its vertex colours (COLOR_0), or -1.
+  int colors = -1;
   Vec3 normal() const { return glm::cross(v[1] - v[0], v[2] - v[0]); }
   // Barycentric coordinates of x, a point of its plane, by sub-areas:
   // x = b0 v0 + b1 v1 + b2 v2 with b0 + b1 + b2 = 1.
