@@ -26,7 +26,8 @@ add_executable(frustra_tests
   smooth_optics_test.cpp
   staging_test.cpp
   material_test.cpp
-  environment_test.cpp)
+  environment_test.cpp
+  camera_test.cpp)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(tinyobjloader CONFIG REQUIRED)
 # CGAL: the predicates' exact stage is checked against its exact predicate.

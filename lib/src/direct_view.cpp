@@ -95,16 +95,25 @@ class TileView {
   // part), in pixel coordinates.
   void view(double x0, double y0, double x1, double y1) {
     Beam beam;
-    beam.apex = Apex(camera_.position);
+    beam.apex = image_.eye();
     const double xs[4] = {x0, x1, x1, x0}, ys[4] = {y0, y0, y1, y1};
     ConvexPolygon section;
     // A corner is computed alike by every part that has it, so neighbouring
     // beams share their sides bit for bit (and where a side meets two smaller
-    // parts' sides, they differ by rounding: no area to speak of).
-    for (int k = 0; k < 4; ++k)
-      section.v.push_back(camera_.position + image_.ray(xs[k], ys[k]).dir);
+    // parts' sides, they differ by rounding: no area to speak of). An
+    // orthographic camera's beam is a prism from its plane: only what lies
+    // beyond that plane is seen.
+    for (int k = 0; k < 4; ++k) {
+      const Ray r = image_.ray(xs[k], ys[k]);
+      section.v.push_back(camera_.orthographic ? r.origin : r.origin + r.dir);
+    }
     orient_positive(section, beam.apex);
     beam.corners = section.v;
+    if (camera_.orthographic) {
+      PointPlane plane{Apex(section.v[0]), section.v[1], section.v[2]};
+      if (plane.side(Apex(camera_.position + camera_.forward)) != Sign::Positive) plane = plane.flipped();
+      beam.near = plane;
+    }
     std::vector<int> candidates;
     beam_candidates(scene_.triangles, scene_.bvh, beam, candidates);
     if (candidates.size() > kMaxTileCandidates && x1 - x0 > kMinTileSide) {
@@ -134,7 +143,7 @@ class TileView {
   bool project(const ConvexPolygon& poly, Polygon2& out) const {
     out.clear();
     for (const Vec3& v : poly.v) {
-      if (!(glm::dot(v - camera_.position, camera_.forward) > 0.0)) return false;
+      if (!(image_.depth(v) > 0.0)) return false;
       out.push_back(image_.point(v));
       if (!std::isfinite(out.back().x) || !std::isfinite(out.back().y)) return false;
     }
@@ -222,9 +231,9 @@ class TileView {
 
   // The point of triangle `tri`'s plane seen at pixel coordinates c.
   Vec3 on_plane(const Triangle& tri, const Point2& c) const {
-    const Vec3 d = image_.ray(c.x, c.y).dir;
+    const Ray r = image_.ray(c.x, c.y);
     const Vec3 n = tri.normal();
-    return camera_.position + d * (glm::dot(n, tri.v[0] - camera_.position) / glm::dot(n, d));
+    return r.origin + r.dir * (glm::dot(n, tri.v[0] - r.origin) / glm::dot(n, r.dir));
   }
 
   void add(const Fragment& f, const Apex& eye) {

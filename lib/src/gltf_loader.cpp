@@ -782,21 +782,30 @@ void Loader::load_camera(int camera, const Mat4& world, int node) {
     fail(at("nodes", node), "camera " + std::to_string(camera) + " does not exist");
   const tinygltf::Camera& src = m_->cameras[camera];
   const std::string element = at("cameras", camera);
-  if (src.type != "perspective") {
-    warn(element + ": only perspective cameras are supported; '" + src.type + "' is skipped");
-    return;
-  }
   Camera c;
   c.node_name = m_->nodes[node].name;
   c.name = src.name.empty() ? c.node_name : src.name;
-  c.yfov = src.perspective.yfov;
-  if (!(c.yfov > 0.0 && c.yfov < kPi)) fail(element, "yfov must lie in (0, pi)");
-  c.aspect = src.perspective.aspectRatio;
-  if (c.aspect == 0.0) {
-    warn(element + ": no aspectRatio; 4:3 is assumed");
-    c.aspect = 4.0 / 3.0;
+  if (src.type == "orthographic") {
+    // glTF: xmag and ymag must not be zero (a negative one is a mirror image,
+    // which frustra does not make).
+    c.orthographic = true;
+    c.xmag = std::abs(src.orthographic.xmag);
+    c.ymag = std::abs(src.orthographic.ymag);
+    if (!(c.xmag > 0.0 && c.ymag > 0.0) || !std::isfinite(c.xmag / c.ymag) || !std::isfinite(c.xmag + c.ymag))
+      fail(element, "orthographic xmag and ymag must be finite and not zero");
+    c.aspect = c.xmag / c.ymag;
+  } else if (src.type == "perspective") {
+    c.yfov = src.perspective.yfov;
+    if (!(c.yfov > 0.0 && c.yfov < kPi)) fail(element, "yfov must lie in (0, pi)");
+    c.aspect = src.perspective.aspectRatio;
+    if (c.aspect == 0.0) {
+      warn(element + ": no aspectRatio; 4:3 is assumed");
+      c.aspect = 4.0 / 3.0;
+    }
+    if (!(c.aspect > 0.0) || !std::isfinite(c.aspect)) fail(element, "aspectRatio must be positive");
+  } else {
+    fail(element, "type '" + src.type + "' is not perspective or orthographic");
   }
-  if (!(c.aspect > 0.0) || !std::isfinite(c.aspect)) fail(element, "aspectRatio must be positive");
   c.position = finite_point(Vec3(world * glm::dvec4(0, 0, 0, 1)), at("nodes", node));
   // Orthonormalise: a scaled or sheared camera node keeps its view direction.
   const Vec3 f = -Vec3(world * glm::dvec4(0, 0, 1, 0));

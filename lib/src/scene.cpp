@@ -123,7 +123,7 @@ Spectrum Scene::emission(int tri, const Vec3& x) const {
 }
 
 const Camera& Scene::camera(const std::string& name) const {
-  if (cameras.empty()) throw SceneError(source + ": the scene has no perspective camera to render from");
+  if (cameras.empty()) throw SceneError(source + ": the scene has no camera to render from");
   if (name.empty()) return cameras.front();
   for (const Camera& c : cameras)
     if (c.name == name || c.node_name == name) return c;

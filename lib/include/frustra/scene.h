@@ -102,6 +102,11 @@ struct FRUSTRA_API Camera {
   Vec3 right{1, 0, 0}, up{0, 1, 0}, forward{0, 0, -1};  // orthonormal, world space
   double yfov = kPi / 4.0;
   double aspect = 4.0 / 3.0;
+  // glTF's orthographic camera: parallel rays along `forward` from the plane
+  // through `position`, the image spanning [-xmag, xmag] x [-ymag, ymag] of it
+  // (aspect = xmag / ymag; yfov unused).
+  bool orthographic = false;
+  double xmag = 1.0, ymag = 1.0;
 
   // A camera at `eye` aimed at `target` (a different point), +Y up (+Z up
   // when it looks straight up or down).
