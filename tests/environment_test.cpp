@@ -7,7 +7,7 @@
 #include "frustra/renderer.h"
 #include "frustra/staging.h"
 #include "frustra/tracer.h"
-#include "support/scene_builder.h"
+#include "support/reference.h"
 
 #include <gtest/gtest.h>
 
@@ -116,14 +116,7 @@ TEST(Environment, TheCameraSeesTheMapBehindTheScene) {
   testing::add_directional_light(s, {0, 0, -1}, Spectrum(1.0));
   s.environment = std::make_shared<const EnvironmentMap>(uniform(16, 8, Spectrum(0.25, 0.5, 0.75)), "sky");
   s.finalise();
-  TraceOptions t;
-  t.bands = Bands::rgb();
-  const LightTransport transport = trace_lights(s, t);
-  const FootprintIndex index(transport.footprints, s.triangles);
-  RenderOptions r;
-  r.width = 40;
-  r.bands = Bands::rgb();
-  const Film film = render_camera(s, index, r);
+  const Film film = testing::render_scene(s, 40, 16);
   EXPECT_NEAR(film.at(0, 0).z, 0.75, 1e-12);
   EXPECT_NEAR(film.at(39, 20).y, 0.5, 1e-12);
   EXPECT_EQ(film.at(20, 20).z, 0.0);

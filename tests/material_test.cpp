@@ -10,7 +10,7 @@
 #include "frustra/renderer.h"
 #include "frustra/staging.h"
 #include "frustra/tracer.h"
-#include "support/scene_builder.h"
+#include "support/reference.h"
 
 #include <gtest/gtest.h>
 
@@ -40,14 +40,16 @@ Spectrum texel(int column, int row) {
 Film render_file(const std::string& file, Scene& scene) {
   scene = load_gltf(data_dir() + "/loader/" + file);
   stage_scene(scene, {});
-  TraceOptions t;
-  t.bands = Bands::rgb();
-  const LightTransport transport = trace_lights(scene, t);
-  const FootprintIndex index(transport.footprints, scene.triangles);
-  RenderOptions r;
-  r.width = 64;
-  r.bands = Bands::rgb();
-  return render_camera(scene, index, r);
+  return testing::render_scene(scene, 64, 16);
+}
+
+// A file of data/loader/ under the default sun's irradiance straight down.
+Scene load_under_overhead_sun(const std::string& file) {
+  Scene s = load_gltf(data_dir() + "/loader/" + file);
+  StagingOptions sun;
+  sun.suns.push_back({Vec3(0, 1, 0), std::nullopt});
+  stage_scene(s, sun);
+  return s;
 }
 
 // The pixel where the camera sees the quad's point (x, y, 0).
@@ -157,10 +159,7 @@ TEST(Materials, GlassTintsWhatItTransmitsByItsBaseColour) {
 // passes the rest to the floor, uniformly; the camera sees the quad where the
 // mask is solid and the floor through its holes.
 TEST(Materials, AlphaMaskPassesTheHolesShareOfTheLight) {
-  Scene s = load_gltf(data_dir() + "/loader/masked_quad.gltf");
-  StagingOptions sun;
-  sun.suns.push_back({Vec3(0, 1, 0), std::nullopt});
-  stage_scene(s, sun);
+  Scene s = load_under_overhead_sun("masked_quad.gltf");
   ASSERT_EQ(s.triangles.size(), 4u);
   ASSERT_TRUE(s.materials[0].masked);
   // Triangle 0 covers uv with v >= u, triangle 1 v <= u.
@@ -207,20 +206,10 @@ TEST(Materials, AlphaMaskPassesTheHolesShareOfTheLight) {
 // (1, 0.5, 1), in sunlight straight down: the camera sees the colours
 // interpolated across each triangle, times the base colour.
 TEST(Materials, VertexColoursMultiplyTheBaseColour) {
-  Scene s = load_gltf(data_dir() + "/loader/vertex_colors.gltf");
-  StagingOptions sun;
-  sun.suns.push_back({Vec3(0, 1, 0), std::nullopt});
-  stage_scene(s, sun);
+  Scene s = load_under_overhead_sun("vertex_colors.gltf");
   ASSERT_EQ(s.triangles.size(), 2u);
   EXPECT_TRUE(s.materials[std::size_t(s.triangles[0].material)].vertex_colored);
-  TraceOptions t;
-  t.bands = Bands::rgb();
-  const LightTransport transport = trace_lights(s, t);
-  const FootprintIndex index(transport.footprints, s.triangles);
-  RenderOptions r;
-  r.width = 96;
-  r.bands = Bands::rgb();
-  const Film film = render_camera(s, index, r);
+  const Film film = testing::render_scene(s, 96, 16);
   const ImagePlane plane(s.camera(), film.width, film.height);
   const Spectrum corner[4] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 1}};
   const Vec3 at[4] = {{-1, 0, -1}, {-1, 0, 1}, {1, 0, 1}, {1, 0, -1}};
