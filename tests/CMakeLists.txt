@@ -99,7 +99,7 @@ endfunction()
 set(LOADER ${PROJECT_SOURCE_DIR}/data/loader)
 staged(no_light "note: .*no_light.gltf: the scene has no light: added 'default sun'" ${LOADER}/no_light.gltf -o ${OUT})
 staged(no_camera "note: .*no_camera.gltf: the scene has no camera: added 'staged camera'" ${LOADER}/no_camera.gltf -o ${OUT})
-foreach(asset Avocado WaterBottle GlassBrokenWindow)
+foreach(asset Avocado WaterBottle GlassBrokenWindow WaterBottleTextured)
   staged(asset_${asset} "the scene has no light: added 'default sun'.*the scene has no camera: added 'staged camera'"
     ${PROJECT_SOURCE_DIR}/data/assets/${asset}/${asset}.gltf -o ${CMAKE_CURRENT_BINARY_DIR}/asset_${asset}.exr)
 endforeach()

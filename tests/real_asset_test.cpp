@@ -139,7 +139,8 @@ TEST_P(RealAsset, RendersLitBalancedAndTheSameAtAnyScaleOrPlace) {
 INSTANTIATE_TEST_SUITE_P(
     Khronos, RealAsset,
     ::testing::Combine(::testing::Values(std::string("Avocado"), std::string("GlassBrokenWindow"),
-                                         std::string("GlassHurricaneCandleHolder"), std::string("WaterBottle")),
+                                         std::string("GlassHurricaneCandleHolder"), std::string("WaterBottle"),
+                                         std::string("WaterBottleTextured")),
                        ::testing::Values(Variant::Staged, Variant::NoFloor, Variant::Millimetres,
                                          Variant::Kilometres, Variant::Moved)),
     [](const auto& info) { return std::string(std::get<0>(info.param)) + "_" + to_string(std::get<1>(info.param)); });
