@@ -105,6 +105,9 @@ foreach(asset Avocado WaterBottle GlassBrokenWindow WaterBottleTextured)
 endforeach()
 staged(environment "added 16 suns \\('env 1' to 'env 16'\\) cut from the environment map .*sky_32x16.hdr \\(32x16\\)"
   ${LOADER}/no_light.gltf -o ${OUT} --env ${PROJECT_SOURCE_DIR}/data/env/sky_32x16.hdr --env-lights 16 --floor)
+foreach(file default_cube.glb painted_plane.gltf)
+  staged(blender_${file} "the scene has no light: added 'default sun'" ${PROJECT_SOURCE_DIR}/data/blender/${file} -o ${OUT})
+endforeach()
 staged(requested "added 'sun 1', a sun shining from \\(0, 1, 0\\) at 5000 lux.*added 'point 1', a point light at \\(0, 2, 0\\) of 10 cd.*added 'staged camera' at \\(3, 3, 3\\) aimed at \\(0, 0, 0\\), vertical field of view 50 degrees.*added a floor"
   ${LOADER}/no_light.gltf -o ${OUT} --sun 0,2,0,5000 --point 0,2,0,10 --look-from 3,3,3 --look-at 0,0,0 --fov 50 --floor)
 

@@ -18,6 +18,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <string>
@@ -144,6 +145,59 @@ INSTANTIATE_TEST_SUITE_P(
                        ::testing::Values(Variant::Staged, Variant::NoFloor, Variant::Millimetres,
                                          Variant::Kilometres, Variant::Moved)),
     [](const auto& info) { return std::string(std::get<0>(info.param)) + "_" + to_string(std::get<1>(info.param)); });
+
+// Blender exports (data/blender/, written by Blender's own glTF exporter
+// through bpy: make_blender_files.py), as a user's files come: staged where
+// they lack a light or a camera, traced (the thin glass Suzanne under the
+// budget) and rendered: balanced, finite, lit.
+class BlenderExport : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(BlenderExport, RendersAsExported) {
+  Scene s = load_gltf(data_dir() + "/blender/" + GetParam());
+  const bool own_light = !s.lights.empty();
+  const Staging st = stage_scene(s, {});
+  EXPECT_NE(st.default_light_added, own_light);
+  const Outcome o = render(s, kBeamBudget);
+  const LedgerEntry e = o.transport.ledger.total();
+  EXPECT_LE(e.rel_imbalance(), 1e-12);
+  EXPECT_GT(sum(e.deposited), 0.0);
+  std::size_t lit = 0;
+  for (const Spectrum& p : o.film.pixels) {
+    ASSERT_TRUE(finite(p) && p.x >= 0.0 && p.y >= 0.0 && p.z >= 0.0);
+    lit += sum(p) > 0.0;
+  }
+  EXPECT_GT(lit, o.film.pixels.size() / 20) << "pixels lit";
+  if (GetParam() == "glass_monkey.glb") {
+    // Blender's sun of 3 W/m^2 comes as 2049 lux; its glass without a
+    // thickness is a thin sheet, tinted by Principled's default base colour.
+    ASSERT_EQ(s.lights.size(), 1u);
+    EXPECT_NEAR(s.lights[0].intensity.x, 3.0, 1e-12);
+    EXPECT_EQ(s.materials[0].kind, MaterialKind::Glass);
+    EXPECT_TRUE(s.materials[0].thin_walled);
+    EXPECT_NEAR(s.camera().aspect, 16.0 / 9.0, 1e-12);
+  }
+  if (GetParam() == "painted_plane.gltf") {
+    // Emission (1, 0.8, 0.2) x 2 over the albedo's share: every pixel on the
+    // plane at least that, and at most that plus E cos / pi of a white one.
+    const Spectrum emitted = Spectrum(1.0, 0.8, 0.2) * 2.0;
+    std::size_t on_plane = 0;
+    for (const Spectrum& p : o.film.pixels) {
+      if (!(p.x > emitted.x)) continue;
+      ++on_plane;
+      for (int c = 0; c < 3; ++c) EXPECT_LE(p[c], emitted[c] + kDefaultSunTowards.y + 1e-9);
+    }
+    EXPECT_GT(on_plane, o.film.pixels.size() / 20);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Blender, BlenderExport,
+                         ::testing::Values(std::string("default_cube.glb"), std::string("glass_monkey.glb"),
+                                           std::string("painted_plane.gltf")),
+                         [](const auto& info) {
+                           std::string name = info.param;
+                           std::replace(name.begin(), name.end(), '.', '_');
+                           return name;
+                         });
 
 }  // namespace
 }  // namespace frustra

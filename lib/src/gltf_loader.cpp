@@ -386,6 +386,12 @@ void Loader::check_version() {
   }
 }
 
+// A JSON number read as an index: -1 unless it is a non-negative integer in
+// int's range (any double may come from a file; only those are cast).
+int small_index(double x) {
+  return x >= 0.0 && x <= double(std::numeric_limits<int>::max()) && x == std::floor(x) ? int(x) : -1;
+}
+
 void Loader::check_extensions() {
   for (const std::string& e : m_->extensionsRequired)
     if (!kSupportedExtensions.count(e))
@@ -484,7 +490,7 @@ TextureRef Loader::texture_ref(int index, int texcoord, const tinygltf::Extensio
       fail(element + ".KHR_texture_transform", "offset, rotation and scale must be finite");
     const double c = std::cos(rotation), s = std::sin(rotation);
     ref.transform = glm::dmat3(c * scale.x, -s * scale.x, 0.0, s * scale.y, c * scale.y, 0.0, offset.x, offset.y, 1.0);
-    if (v.Has("texCoord")) texcoord = int(number(v, "texCoord", texcoord));
+    if (v.Has("texCoord")) texcoord = small_index(number(v, "texCoord", -1.0));
   }
   if (texcoord < 0 || texcoord > 15) fail(element, "texCoord " + std::to_string(texcoord) + " is not a TEXCOORD set");
   const auto [set, inserted] = texcoord_.emplace(material, texcoord);
@@ -522,7 +528,7 @@ void Loader::load_materials() {
         transmission = number(value, "transmissionFactor", 0.0);
         if (value.Has("transmissionTexture")) {
           const tinygltf::Value& t = value.Get("transmissionTexture");
-          transmission_texture = t.IsObject() ? int(number(t, "index", -1.0)) : -1;
+          transmission_texture = t.IsObject() ? small_index(number(t, "index", -1.0)) : -1;
           if (transmission_texture < 0)
             fail(element, "KHR_materials_transmission.transmissionTexture has no texture index");
         }
