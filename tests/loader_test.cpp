@@ -209,6 +209,26 @@ TEST(Loader, GarbageIsAnErrorNamingTheFileOrAScene) {
   EXPECT_GT(refused, 10);
 }
 
+// A texture whose image file is missing names the image and its file.
+TEST(Loader, AMissingTextureFileNamesItsImage) {
+  std::ifstream in(data_dir() + "/loader/emissive_texture.gltf");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string bytes = ss.str();
+  const std::size_t from = bytes.find("data:image/png;base64,");
+  ASSERT_NE(from, std::string::npos);
+  bytes.replace(from, bytes.find('"', from) - from, "no_such_texture.png");
+  try {
+    load_gltf_from_memory(bytes, "missing_texture.gltf", data_dir() + "/loader");
+    ADD_FAILURE() << "loaded";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find(
+                  "missing_texture.gltf: images[0] ('no_such_texture.png'): its file was not found or could not be read"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 // What tinygltf's reader warns of reaches the scene's warnings, naming the file.
 TEST(Loader, ReaderWarningsAreShown) {
   std::ifstream in(data_dir() + "/bad/valid_minimal.gltf");

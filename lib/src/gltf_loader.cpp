@@ -415,7 +415,9 @@ const Rgba8Image& Loader::image_of(int index, const std::string& element, std::s
   if (auto err = images_.errors.find(src.source); err != images_.errors.end())
     fail(name, "cannot decode the image: " + err->second);
   auto decoded = images_.images.find(src.source);
-  if (decoded == images_.images.end()) fail(name, "image data missing");
+  if (decoded == images_.images.end())
+    fail(name, uri.empty() || uri.rfind("data:", 0) == 0 ? "image data missing"
+                                                          : "its file was not found or could not be read");
   return decoded->second;
 }
 
