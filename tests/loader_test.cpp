@@ -23,6 +23,13 @@ double total_area(const Scene& s) {
   return a;
 }
 
+std::string file_text(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
 bool any_warning(const Scene& s, const std::string& text) {
   return std::any_of(s.warnings.begin(), s.warnings.end(),
                      [&](const std::string& w) { return w.find(text) != std::string::npos; });
@@ -177,10 +184,7 @@ TEST(Loader, QuantizedPositionsAreReadWhenTheExtensionIsRequired) {
 // finite triangles) or throws a SceneError that names the file;
 // nothing else escapes, and nothing crashes.
 TEST(Loader, GarbageIsAnErrorNamingTheFileOrAScene) {
-  std::ifstream in(data_dir() + "/bad/valid_minimal.gltf");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string base = ss.str();
+  const std::string base = file_text(data_dir() + "/bad/valid_minimal.gltf");
   ASSERT_NO_THROW(load_gltf_from_memory(base, "garbage.gltf", data_dir() + "/bad"));
   std::vector<std::size_t> digits;  // where a change keeps the JSON valid and alters a value
   for (std::size_t i = 0; i < base.size(); ++i)
@@ -211,10 +215,7 @@ TEST(Loader, GarbageIsAnErrorNamingTheFileOrAScene) {
 
 // A texture whose image file is missing names the image and its file.
 TEST(Loader, AMissingTextureFileNamesItsImage) {
-  std::ifstream in(data_dir() + "/loader/emissive_texture.gltf");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  std::string bytes = ss.str();
+  std::string bytes = file_text(data_dir() + "/loader/emissive_texture.gltf");
   const std::size_t from = bytes.find("data:image/png;base64,");
   ASSERT_NE(from, std::string::npos);
   bytes.replace(from, bytes.find('"', from) - from, "no_such_texture.png");
@@ -231,10 +232,7 @@ TEST(Loader, AMissingTextureFileNamesItsImage) {
 
 // What tinygltf's reader warns of reaches the scene's warnings, naming the file.
 TEST(Loader, ReaderWarningsAreShown) {
-  std::ifstream in(data_dir() + "/bad/valid_minimal.gltf");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  std::string bytes = ss.str();
+  std::string bytes = file_text(data_dir() + "/bad/valid_minimal.gltf");
   const std::size_t at = bytes.rfind('}');
   ASSERT_NE(at, std::string::npos);
   bytes.insert(at, R"(, "images": [{"uri": "no_such_image.png"}])");
@@ -248,10 +246,7 @@ TEST(Loader, ReaderWarningsAreShown) {
 // Found by the loader fuzzer: a light index far outside int's range, and an
 // external URI naming a directory (tinygltf's reader asked for 2^63 bytes).
 TEST(Loader, FuzzerFindingsAreErrors) {
-  std::ifstream in(data_dir() + "/bad/valid_minimal.gltf");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string good = ss.str();
+  const std::string good = file_text(data_dir() + "/bad/valid_minimal.gltf");
   std::string huge = good;
   const std::size_t at = huge.find("\"light\": 0");
   ASSERT_NE(at, std::string::npos);
