@@ -213,6 +213,25 @@ TEST(Loader, GarbageIsAnErrorNamingTheFileOrAScene) {
   EXPECT_GT(refused, 10);
 }
 
+// What frustra renders as posed and without deformation is said: skins, morph
+// targets, animations.
+TEST(Loader, SkinsMorphTargetsAndAnimationsAreWarnedOf) {
+  std::string bytes = file_text(data_dir() + "/bad/valid_minimal.gltf");
+  auto insert_after = [&](const std::string& at, const std::string& text) {
+    const std::size_t i = bytes.find(at);
+    ASSERT_NE(i, std::string::npos) << at;
+    bytes.insert(i + at.size(), text);
+  };
+  insert_after("\"mesh\": 0", ", \"skin\": 0");
+  insert_after("\"indices\": 1", ", \"targets\": [{\"POSITION\": 0}]");
+  bytes.insert(bytes.rfind('}'), R"(, "skins": [{"joints": [0]}], "animations": [{"channels": [{"sampler": 0,
+    "target": {"node": 1, "path": "translation"}}], "samplers": [{"input": 1, "output": 0}]}])");
+  const Scene s = load_gltf_from_memory(bytes, "posed.gltf", data_dir() + "/bad");
+  EXPECT_TRUE(any_warning(s, "posed.gltf: nodes[0]: skinning is ignored: its mesh is rendered in its bind pose"));
+  EXPECT_TRUE(any_warning(s, "meshes[0].primitives[0]: morph targets are ignored"));
+  EXPECT_TRUE(any_warning(s, "1 animations are ignored"));
+}
+
 // A texture whose image file is missing names the image and its file.
 TEST(Loader, AMissingTextureFileNamesItsImage) {
   std::string bytes = file_text(data_dir() + "/loader/emissive_texture.gltf");

@@ -755,6 +755,8 @@ void Loader::visit(int node, const Mat4& parent, std::vector<int>& path) {
   for (double x : n.rotation) if (!std::isfinite(x)) fail(at("nodes", node), "rotation is not finite");
   for (double x : n.scale) if (!std::isfinite(x)) fail(at("nodes", node), "scale is not finite");
   const Mat4 world = parent * local_transform(n);
+  if (n.mesh >= 0 && n.skin >= 0)
+    warn(at("nodes", node) + ": skinning is ignored: its mesh is rendered in its bind pose");
   if (n.mesh >= 0) load_mesh(n.mesh, world, node);
   if (n.camera >= 0) load_camera(n.camera, world, node);
   auto it = n.extensions.find("KHR_lights_punctual");
@@ -845,6 +847,7 @@ void Loader::load_mesh(int mesh, const Mat4& world, int node) {
       fail(element, "unknown mode " + std::to_string(prim.mode));
     auto pos_it = prim.attributes.find("POSITION");
     if (pos_it == prim.attributes.end()) fail(element, "has no POSITION attribute");
+    if (!prim.targets.empty()) warn(element + ": morph targets are ignored: the base mesh is rendered");
     int comps;
     std::size_t nverts;
     check_attribute_type(pos_it->second, "POSITION", element);
@@ -1019,6 +1022,8 @@ Scene Loader::load(const tinygltf::Model& model, const std::string& reader_warni
   }
   check_version();
   check_extensions();
+  if (!model.animations.empty())
+    warn(std::to_string(model.animations.size()) + " animations are ignored: the scene is rendered as its nodes pose it");
   quantized_ = std::find(model.extensionsRequired.begin(), model.extensionsRequired.end(),
                          "KHR_mesh_quantization") != model.extensionsRequired.end();
   load_materials();
