@@ -154,13 +154,18 @@ class TraceCommandLine {
     for (const std::string& w : scene.warnings) std::cerr << "warning: " << w << "\n";
     StagingOptions staging;
     staging.light_units = load.light_units;
-    for (const std::string& text : suns_) {
+    // X,Y,Z[,STRENGTH], checked when parsed.
+    auto light = [](const std::string& text) {
       const std::vector<double> v = *number_list(text, 3, 4);
-      staging.suns.push_back({{v[0], v[1], v[2]}, v.size() > 3 ? std::optional(v[3]) : std::nullopt});
+      return std::pair{Vec3(v[0], v[1], v[2]), v.size() > 3 ? std::optional(v[3]) : std::nullopt};
+    };
+    for (const std::string& text : suns_) {
+      const auto [towards, illuminance] = light(text);
+      staging.suns.push_back({towards, illuminance});
     }
     for (const std::string& text : points_) {
-      const std::vector<double> v = *number_list(text, 3, 4);
-      staging.points.push_back({{v[0], v[1], v[2]}, v.size() > 3 ? std::optional(v[3]) : std::nullopt});
+      const auto [position, intensity] = light(text);
+      staging.points.push_back({position, intensity});
     }
     staging.environment = environment_;
     staging.environment_lights = environment_lights_;

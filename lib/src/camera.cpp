@@ -17,11 +17,12 @@ ImagePlane::ImagePlane(const Camera& camera, int width, int height) : camera_(&c
 }
 
 Ray ImagePlane::ray(double x, double y) const {
-  const double u = (2.0 * x / width_ - 1.0) * half_x_;
+  // A perspective camera's u in its order of old: its rays keep their bits.
+  const double u = camera_->orthographic ? (2.0 * x / width_ - 1.0) * half_x_
+                                         : (2.0 * x / width_ - 1.0) * half_y_ * camera_->aspect;
   const double v = (1.0 - 2.0 * y / height_) * half_y_;
-  const Vec3 across = camera_->right * u + camera_->up * v;
-  if (camera_->orthographic) return {camera_->position + across, camera_->forward};
-  return {camera_->position, camera_->forward + across};
+  if (camera_->orthographic) return {camera_->position + camera_->right * u + camera_->up * v, camera_->forward};
+  return {camera_->position, camera_->forward + camera_->right * u + camera_->up * v};
 }
 
 glm::dvec2 ImagePlane::point(const Vec3& x) const {

@@ -80,13 +80,17 @@ Vec3 Scene::shading_normal(int tri, const Vec3& x) const {
 
 namespace {
 
+// Triangle t's texture coordinates at its point x.
+glm::dvec2 uv_at(const Triangle& t, const Vec3& x) {
+  const Vec3 b = t.barycentric(x);
+  return t.uv[0] * b[0] + t.uv[1] * b[1] + t.uv[2] * b[2];
+}
+
 // `factor` times `ref`'s texel at point x of triangle t.
 Spectrum textured(const std::vector<Texture>& textures, const Triangle& t, const Vec3& x, const Spectrum& factor,
                   const TextureRef& ref) {
   if (!ref) return factor;
-  const Vec3 b = t.barycentric(x);
-  const glm::dvec2 uv = t.uv[0] * b[0] + t.uv[1] * b[1] + t.uv[2] * b[2];
-  return factor * textures[std::size_t(ref.texture)].sample(ref.map(uv));
+  return factor * textures[std::size_t(ref.texture)].sample(ref.map(uv_at(t, x)));
 }
 
 }  // namespace
@@ -108,11 +112,8 @@ bool Scene::opaque_at(int tri, const Vec3& x) const {
   const Material& m = materials[t.material];
   if (!m.masked) return true;
   double a = m.alpha;
-  if (m.alpha_texture) {
-    const Vec3 b = t.barycentric(x);
-    const glm::dvec2 uv = t.uv[0] * b[0] + t.uv[1] * b[1] + t.uv[2] * b[2];
-    a *= textures[std::size_t(m.alpha_texture.texture)].sample_alpha(m.alpha_texture.map(uv));
-  }
+  if (m.alpha_texture)
+    a *= textures[std::size_t(m.alpha_texture.texture)].sample_alpha(m.alpha_texture.map(uv_at(t, x)));
   return a >= m.alpha_cutoff;
 }
 

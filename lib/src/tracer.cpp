@@ -680,8 +680,7 @@ class LightPass {
   // mirror, split by glass, or deposited on a diffuse surface (as a piece of
   // the beam's footprint on the triangle: the last draft if that is on the
   // same side of it). `whole` is the fraction of its uncut fragment that the
-  // piece is (see admit).
-  // A triangle with holes (an alpha mask) meets only its coverage's share of
+  // piece is (see admit). A triangle with holes (an alpha mask) meets only its coverage's share of
   // the light: the rest passes on undeviated (pass_through). Its footprint
   // keeps the beam's irradiance, which the camera shows only where the mask
   // is solid: the two shares agree with the ledger on average.
@@ -698,13 +697,12 @@ class LightPass {
         sink.absorb(flux * c * (Spectrum(1.0) - mat.base_color));
         reflect(hit, piece, mat.base_color * c, flux, whole, 0, sink);
         return;
-      case SurfaceResponse::Dielectric:
-        if (c < 1.0) {
-          const FragmentHit covered{hit.beam, hit.triangle, hit.tri, hit.material, hit.front, hit.at, hit.scale * c};
-          return split_by_glass(covered, piece, whole, sink);
-        }
-        split_by_glass(hit, piece, whole, sink);
+      case SurfaceResponse::Dielectric: {
+        // Glass measures its pieces' flux itself: the coverage goes into the scale.
+        const FragmentHit covered{hit.beam, hit.triangle, hit.tri, hit.material, hit.front, hit.at, hit.scale * c};
+        split_by_glass(covered, piece, whole, sink);
         return;
+      }
       case SurfaceResponse::Diffuse:
         sink.deposit(flux * c);
         draft_footprint(hit, std::move(piece), sink);
@@ -723,10 +721,8 @@ class LightPass {
     if (!beam.rays.empty()) ray_at = [&](const Vec3& q) -> std::optional<Vec3> { return hit.incoming(q); };
     std::optional<Beam> child = make_child(hit, BeamKind::Refracted, beam.apex, beam.converging, piece, beam.axis,
                                            kept, whole, ray_at, sink.out.stats.inside_out);
-    if (!child) return sink.cull(kept);
-    child->medium = beam.medium;
-    sink.spawned(*child);
-    sink.children.push_back(std::move(*child));
+    if (child) child->medium = beam.medium;
+    adopt(std::move(child), kept, sink);
   }
 
   void draft_footprint(const FragmentHit& hit, ConvexPolygon&& piece, SplitSink& sink) const {
@@ -1034,8 +1030,13 @@ class LightPass {
   void spawn(const FragmentHit& hit, BeamKind kind, const Apex& apex, bool converging, ConvexPolygon section,
              const std::optional<Vec3>& axis, const Spectrum& kept, double whole, const RayAt& ray_at,
              SplitSink& sink) const {
-    std::optional<Beam> child = make_child(hit, kind, apex, converging, std::move(section), axis, kept, whole, ray_at,
-                                           sink.out.stats.inside_out);
+    adopt(make_child(hit, kind, apex, converging, std::move(section), axis, kept, whole, ray_at,
+                     sink.out.stats.inside_out),
+          kept, sink);
+  }
+
+  // A child to trace, or, when none could be made, its flux `kept` culled.
+  static void adopt(std::optional<Beam>&& child, const Spectrum& kept, SplitSink& sink) {
     if (!child) return sink.cull(kept);
     sink.spawned(*child);
     sink.children.push_back(std::move(*child));
