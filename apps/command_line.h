@@ -92,6 +92,11 @@ class TraceCommandLine {
     cli.add_option("--env-lights", environment_lights_, "suns an environment map becomes (each one a light pass)")
         ->check(CLI::Range(1, 4096))->capture_default_str();
     cli.add_flag("--floor", floor_, "add a diffuse floor (albedo 0.8) under the model's lowest point");
+    cli.add_option("--fog", fog_, "fill the air with a homogeneous medium: scattering and absorption "
+                                  "coefficients SIGMA_S, SIGMA_A (1/m, default 0) and Henyey-Greenstein "
+                                  "anisotropy G (default 0), in the box holding the model, its lights and "
+                                  "cameras; light shafts by exact single scattering")
+        ->check(number_list_check(1, 3, "SIGMA_S[,SIGMA_A[,G]]"))->type_name("SIGMA_S[,SIGMA_A[,G]]");
     auto* look_from = cli.add_option("--look-from", look_from_, "render from a camera at X,Y,Z (default: in front "
                                                                 "of the model, above and to the right, framing it)")
                           ->check(number_list_check(3, 3, "X,Y,Z"))->type_name("X,Y,Z");
@@ -173,6 +178,14 @@ class TraceCommandLine {
     if (!look_from_.empty()) staging.look_from = point(look_from_);
     if (!look_at_.empty()) staging.look_at = point(look_at_);
     if (fov_ > 0.0) staging.yfov = fov_ * kPi / 180.0;
+    if (!fog_.empty()) {
+      const std::vector<double> v = *number_list(fog_, 1, 3);
+      Medium m;
+      m.sigma_s = Spectrum(v[0]);
+      if (v.size() > 1) m.sigma_a = Spectrum(v[1]);
+      if (v.size() > 2) m.g = v[2];
+      staging.fog = m;
+    }
     const Staging staged = stage_scene(scene, staging);
     for (const std::string& n : staged.notes) std::cerr << "note: " << scene.source << ": " << n << "\n";
     if (staged.default_light_added)
@@ -215,7 +228,7 @@ class TraceCommandLine {
 
   std::string light_units_ = "photometric", glass_ = "auto", kernel_ = "filtered";
   std::vector<std::string> suns_, points_;
-  std::string look_from_, look_at_, camera_, environment_;
+  std::string look_from_, look_at_, camera_, environment_, fog_;
   int environment_lights_ = kDefaultEnvironmentLights;
   double fov_ = 0.0;
   bool floor_ = false;

@@ -206,6 +206,7 @@ class TreeWriter {
                   {"deposited", spectrum(e.booked.deposited)},
                   {"escaped", spectrum(e.booked.escaped)},
                   {"absorbed", spectrum(e.booked.absorbed)},
+                  {"scattered", spectrum(e.booked.scattered)},
                   {"culled", spectrum(e.booked.culled)},
                   {"truncated", spectrum(e.booked.truncated)},
                   {"children", json::array()}};

@@ -24,7 +24,7 @@ void add_report(json& a, const json& b, const std::string& name) {
   }
   if (a["lights"].size() != b["lights"].size()) throw std::runtime_error(name + ": its lights differ from the first ledger's");
   auto add_entry = [](json& x, const json& y) {
-    for (const char* term : {"emitted", "deposited", "escaped", "absorbed", "culled", "truncated"})
+    for (const char* term : {"emitted", "deposited", "escaped", "absorbed", "scattered", "culled", "truncated"})
       for (const char* band : {"r", "g", "b", "sum"}) x[term][band] = x[term][band].get<double>() + y[term][band].get<double>();
   };
   for (std::size_t i = 0; i < a["lights"].size(); ++i) {
@@ -47,7 +47,7 @@ void rebalance(json& e) {
   double emitted = 0.0, rest = 0.0;
   for (const char* band : {"r", "g", "b"}) {
     emitted += e["emitted"][band].get<double>();
-    for (const char* term : {"deposited", "escaped", "absorbed", "culled", "truncated"}) rest += e[term][band].get<double>();
+    for (const char* term : {"deposited", "escaped", "absorbed", "scattered", "culled", "truncated"}) rest += e[term][band].get<double>();
   }
   e["rel_imbalance"] = emitted > 0.0 ? std::abs(emitted - rest) / emitted : 0.0;
 }

@@ -133,8 +133,9 @@ int main(int argc, char** argv) {
     render.progress = [&](double f) { camera_bar.update(f); };
     const auto t_cam = std::chrono::steady_clock::now();
     const frustra::FootprintIndex index(transport.footprints, scene.triangles);
+    const frustra::ShaftIndex shafts(scene, transport.shafts);
     frustra::CameraStats camera_stats;
-    const frustra::Film film = frustra::render_camera(scene, index, render, &camera_stats);
+    const frustra::Film film = frustra::render_camera(scene, index, shafts, render, &camera_stats);
     camera_bar.finish();
     const double cam_s = seconds_since(t_cam);
 
@@ -160,6 +161,12 @@ int main(int argc, char** argv) {
                  (unsigned long long)st.refracted, st.max_generation, (unsigned long long)st.fragments,
                  transport.footprints.size(), load_s, st.seconds, cam_s, film.width, film.height,
                  nx * ny, edges, command.bands_name(trace).c_str());
+    if (!transport.shafts.empty()) {
+      std::size_t shaft_bytes = shafts.bytes() + transport.shafts.capacity() * sizeof(frustra::Shaft);
+      for (const frustra::Shaft& s : transport.shafts) shaft_bytes += s.section.capacity() * sizeof(frustra::Vec3);
+      std::fprintf(stderr, "single scattering: %zu shafts lit in scattering media (%.1f MiB with their index)\n",
+                   transport.shafts.size(), double(shaft_bytes) / (1024.0 * 1024.0));
+    }
     std::fprintf(stderr,
                  "predicates (%s kernel): %llu calls, %llu past the float filter to exact "
                  "arithmetic, %llu exactly zero; largest partition correction %.1e\n",

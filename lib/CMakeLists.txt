@@ -19,6 +19,7 @@ add_library(frustra_objects OBJECT
   src/gltf_loader.cpp
   src/staging.cpp
   src/environment.cpp
+  src/medium.cpp
   src/beam_mesh.cpp
   src/bvh.cpp
   src/lights.cpp
@@ -36,6 +37,7 @@ add_library(frustra_objects OBJECT
   src/direct_view.cpp
   src/film.cpp
   src/image_io.cpp
+  src/shafts.cpp
   src/renderer.cpp
 )
 set_target_properties(frustra_objects PROPERTIES POSITION_INDEPENDENT_CODE ON

@@ -284,7 +284,11 @@ void FootprintIndex::pieces_near(int tri, bool front, const Bounds3& box, std::v
 Spectrum footprint_irradiance(const Scene& scene, const Footprint& f, const Vec3& x, const Vec3& unit_normal,
                               const Vec3* shading) {
   const Spectrum medium =
-      f.medium_entry ? transmittance(f.extinction, path_in_medium(f.apex.light_at(x, f.converging), *f.medium_entry, x)) : Spectrum(1.0);
+      f.extinction != Spectrum(0.0)
+          ? transmittance(f.extinction, LightPath{f.apex, f.converging, f.medium_entry,
+                                                  f.in_fog && scene.fog ? &scene.fog->box : nullptr}
+                                            .length_to(x))
+          : Spectrum(1.0);
   // The cosine of the light's arrival to the shading normal, on the lit side.
   auto shaded = [&](const Vec3& travel) { return std::max(0.0, (f.front ? -1.0 : 1.0) * glm::dot(*shading, travel)); };
   if (f.apex.at_infinity)

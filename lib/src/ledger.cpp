@@ -20,6 +20,7 @@ LedgerEntry& LedgerEntry::operator+=(const LedgerEntry& o) {
   deposited += o.deposited;
   escaped += o.escaped;
   absorbed += o.absorbed;
+  scattered += o.scattered;
   culled += o.culled;
   truncated += o.truncated;
   return *this;
@@ -37,13 +38,13 @@ void Ledger::print(std::ostream& os) const {
     os << "  " << std::left << std::setw(16) << e.light.substr(0, 16) << std::right
        << std::scientific << std::setprecision(6) << std::setw(14) << sum(e.emitted)
        << std::setw(14) << sum(e.deposited) << std::setw(14) << sum(e.escaped) << std::setw(14)
-       << sum(e.absorbed) << std::setw(14) << sum(e.culled) << std::setw(14) << sum(e.truncated)
+       << sum(e.absorbed) << std::setw(14) << sum(e.scattered) << std::setw(14) << sum(e.culled) << std::setw(14) << sum(e.truncated)
        << std::setw(11) << std::setprecision(2) << e.rel_imbalance() << "\n";
   };
   os << "light ledger (W, summed over bands)\n"
      << "  " << std::left << std::setw(16) << "light" << std::right << std::setw(14) << "emitted"
      << std::setw(14) << "deposited" << std::setw(14) << "escaped" << std::setw(14) << "absorbed"
-     << std::setw(14) << "culled" << std::setw(14) << "truncated" << std::setw(11) << "imbalance"
+     << std::setw(14) << "scattered"     << std::setw(14) << "culled" << std::setw(14) << "truncated" << std::setw(11) << "imbalance"
      << "\n";
   for (const LedgerEntry& e : lights) row(e);
   if (lights.size() > 1) row(total());
@@ -62,6 +63,7 @@ nlohmann::json entry_json(const LedgerEntry& e) {
           {"deposited", spectrum_json(e.deposited)},
           {"escaped", spectrum_json(e.escaped)},
           {"absorbed", spectrum_json(e.absorbed)},
+          {"scattered", spectrum_json(e.scattered)},
           {"culled", spectrum_json(e.culled)},
           {"truncated", spectrum_json(e.truncated)},
           {"rel_imbalance", e.rel_imbalance()}};

@@ -3,6 +3,7 @@
 #include "frustra/environment.h"
 
 #include "frustra/camera.h"
+#include "frustra/medium.h"
 #include "direct_view.h"
 #include "frustra/tracer.h"
 #include "surface_optics.h"
@@ -15,6 +16,7 @@
 #include <bit>
 #include <cstdint>
 #include <cmath>
+#include <limits>
 #include <optional>
 
 namespace frustra {
@@ -63,12 +65,16 @@ struct CameraRay {
 // splits the ray into its Fresnel-weighted reflection and refraction, with
 // the ior of the ray's band; a ray meeting dispersive glass is followed band
 // by band from there, each carrying its band's colour, so that a prism seen
-// through itself shows its colours. Inside an attenuating solid each segment
-// is weighted by its Beer-Lambert transmittance.
+// through itself shows its colours. Inside an attenuating medium (a solid, the
+// fog) each segment is weighted by its Beer-Lambert transmittance, and in a
+// scattering one gathers the light the shafts it crosses scatter back along it.
 class CameraPaths {
  public:
-  CameraPaths(const Scene& scene, const FootprintIndex& footprints, const Bands& bands)
-      : scene_(scene), footprints_(footprints), bands_(bands) {}
+  CameraPaths(const Scene& scene, const FootprintIndex& footprints, const ShaftIndex& shafts, const Bands& bands)
+      : scene_(scene), footprints_(footprints), shafts_(shafts), bands_(bands) {
+    media_.push_back(scene.medium(-1));
+    for (int m = 0; m < int(scene.materials.size()); ++m) media_.push_back(scene.medium(m));
+  }
 
   // `signature` gathers what the ray met: the surfaces it hit and the light it
   // found (FootprintIndex::irradiance). `first`, if given, gets the ray's
@@ -76,11 +82,22 @@ class CameraPaths {
   // or glass brings nothing (RenderOptions::specular_view).
   Spectrum radiance(CameraRay r, std::uint64_t& signature, RayHit* first = nullptr,
                     bool through_specular = true) const {
+    Spectrum scattered(0.0);  // what the media along the way scattered towards the camera
+    const Spectrum seen = surface_radiance(r, signature, first, through_specular, scattered);
+    return seen + scattered;
+  }
+
+ private:
+  // The radiance of what the ray meets; what the media it crosses on the way
+  // scatter towards the camera is added to `scattered`.
+  Spectrum surface_radiance(CameraRay& r, std::uint64_t& signature, RayHit* first, bool through_specular,
+                            Spectrum& scattered) const {
     int holes = 0;
     for (; r.bounces <= kMaxCameraBounces && std::max({r.weight.x, r.weight.y, r.weight.z}) >= kMinCameraWeight;
          ++r.bounces) {
       const RayHit hit = scene_.bvh.intersect(scene_.triangles, r.ray, 0.0, 1e300, r.from);
       if (first) *first = hit, first = nullptr;
+      cross_medium(r, hit ? hit.t : std::numeric_limits<double>::infinity(), scattered);
       if (!hit) return scene_.environment ? r.weight * scene_.environment->radiance(r.ray.dir) : Spectrum(0.0);
       const Triangle& tri = scene_.triangles[hit.triangle];
       const Material& mat = scene_.materials[tri.material];
@@ -96,8 +113,6 @@ class CameraPaths {
       if (r.bounces == 0 && !through_specular && mat.kind != MaterialKind::Diffuse)
         return Spectrum(0.0);  // black, and alike all over
       signature = signature * 0x100000001b3ull + surface_key(tri);
-      if (r.medium >= 0)
-        r.weight *= transmittance(scene_.materials[r.medium].extinction(), hit.t * glm::length(r.ray.dir));
       const Vec3 x = r.ray.origin + r.ray.dir * hit.t;
       switch (surface_response(mat, hit.front)) {
         case SurfaceResponse::Absorbs:
@@ -112,7 +127,7 @@ class CameraPaths {
           continue;
         }
         case SurfaceResponse::Dielectric:
-          return through_glass(r, hit, x, signature);
+          return through_glass(r, hit, x, signature, scattered);
         case SurfaceResponse::Diffuse:
           return r.weight * (scene_.emission(hit.triangle, x) + scene_.albedo(hit.triangle, x) / kPi *
                                                 footprints_.irradiance(scene_, hit.triangle, x, hit.front,
@@ -122,8 +137,21 @@ class CameraPaths {
     return Spectrum(0.0);
   }
 
- private:
-  Spectrum through_glass(const CameraRay& r, const RayHit& hit, const Vec3& x, std::uint64_t& signature) const {
+  // The ray's segment from its origin to t in its medium: the light scattered
+  // back along it gathered (weighted by what the ray carries), and the ray's
+  // weight attenuated by the segment's transmittance.
+  void cross_medium(CameraRay& r, double t, Spectrum& scattered) const {
+    const Medium& medium = media_[std::size_t(r.medium + 1)];
+    if (!medium.attenuates()) return;
+    if (medium.scatters() && !shafts_.empty()) scattered += r.weight * shafts_.inscattered(r.ray, 0.0, t, r.medium);
+    const Bounds3* box = scene_.medium_box(r.medium);
+    const double length =
+        box ? clip_to_box(*box, r.ray.origin, r.ray.dir, 0.0, t).length() * glm::length(r.ray.dir) : t * glm::length(r.ray.dir);
+    r.weight *= transmittance(medium.extinction(), length);
+  }
+
+  Spectrum through_glass(const CameraRay& r, const RayHit& hit, const Vec3& x, std::uint64_t& signature,
+                         Spectrum& scattered) const {
     const Triangle& tri = scene_.triangles[hit.triangle];
     const Material& mat = scene_.materials[tri.material];
     if (splits_into_bands(mat, r.band)) {
@@ -132,7 +160,7 @@ class CameraPaths {
         CameraRay banded = r;
         banded.band = int(k);
         banded.weight *= bands_.colour[k];
-        l += through_glass(banded, hit, x, signature);
+        l += through_glass(banded, hit, x, signature, scattered);
       }
       return l;
     }
@@ -148,18 +176,21 @@ class CameraPaths {
     next.from = hit.triangle;
     next.ray = {x, reflect(d, n)};
     next.weight = r.weight * f;
-    const Spectrum reflected = radiance(next, signature);
+    CameraRay reflection = next;
+    const Spectrum reflected = surface_radiance(reflection, signature, nullptr, true, scattered);
     const std::optional<Vec3> t = glass.transmitted(d);
     if (!t) return reflected;
     next.ray = {x, *t};
     next.weight = r.weight * mat.base_color * (1.0 - f);
     next.medium = medium_beyond(r.medium, tri.material, mat, hit.front);
-    return reflected + radiance(next, signature);
+    return reflected + surface_radiance(next, signature, nullptr, true, scattered);
   }
 
   const Scene& scene_;
   const FootprintIndex& footprints_;
+  const ShaftIndex& shafts_;
   const Bands& bands_;
+  std::vector<Medium> media_;  // by medium index + 1: the air's first
 };
 
 }  // namespace
@@ -170,6 +201,11 @@ void sample_grid(int spp, int& nx, int& ny) {
 }
 
 Film render_camera(const Scene& scene, const FootprintIndex& footprints,
+                   const RenderOptions& options, CameraStats* stats) {
+  return render_camera(scene, footprints, ShaftIndex{}, options, stats);
+}
+
+Film render_camera(const Scene& scene, const FootprintIndex& footprints, const ShaftIndex& shafts,
                    const RenderOptions& options, CameraStats* stats) {
   scene.require_finalised("render_camera");
   const Camera& camera = scene.camera(options.camera);
@@ -184,7 +220,10 @@ Film render_camera(const Scene& scene, const FootprintIndex& footprints,
   const bool refine = ex * ey > nx * ny;
   Film film(width, height);
   const Bands bands = options.bands ? *options.bands : default_bands(scene);
-  const CameraPaths paths(scene, footprints, bands);
+  const CameraPaths paths(scene, footprints, shafts, bands);
+  // Fog between the camera and what it sees varies over each pixel: no
+  // pixel is then integrated exactly, all are sampled.
+  const bool exact_direct_view = options.exact_direct_view && !scene.medium(-1).attenuates();
   const int tiles_x = (width + kTile - 1) / kTile, tiles_y = (height + kTile - 1) / kTile;
   std::atomic<int> tiles_done{0};
   std::atomic<std::uint64_t> refined{0}, exact{0}, samples{0};
@@ -193,7 +232,7 @@ Film render_camera(const Scene& scene, const FootprintIndex& footprints,
     const int x0 = tile % tiles_x * kTile, y0 = tile / tiles_x * kTile;
     const int x1 = std::min(width, x0 + kTile), y1 = std::min(height, y0 + kTile);
     std::vector<DirectPixel> direct(std::size_t(x1 - x0) * (y1 - y0));
-    if (options.exact_direct_view)
+    if (exact_direct_view)
       integrate_direct_view(scene, footprints, camera, width, height, x0, y0, x1, y1, direct);
     else
       for (DirectPixel& d : direct) d.rest = 1.0;
@@ -212,7 +251,7 @@ Film render_camera(const Scene& scene, const FootprintIndex& footprints,
           std::uint64_t signature = 0;
           RayHit first;
           const Spectrum l = paths.radiance({image.ray(x, y)}, signature, &first, options.specular_view);
-          if (options.exact_direct_view &&
+          if (exact_direct_view &&
               (!first ? !scene.environment
                       : integrated_exactly(scene.materials[scene.triangles[first.triangle].material], first.front)))
             continue;
@@ -228,7 +267,7 @@ Film render_camera(const Scene& scene, const FootprintIndex& footprints,
       for (int i = x0; i < x1; ++i) {
         DirectPixel& d = direct[std::size_t(j - y0) * (x1 - x0) + (i - x0)];
         // What no surface covers sees the environment: left to samples too.
-        const double sky = options.exact_direct_view && scene.environment ? 1.0 - d.covered : 0.0;
+        const double sky = exact_direct_view && scene.environment ? 1.0 - d.covered : 0.0;
         if (sky > kMinSkyFraction) d.rest += sky;
         if (!(d.rest > 0.0)) {
           film.at(i, j) = d.exact;

@@ -17,6 +17,11 @@ constexpr double kMinConeCosineGap = 1e-3;
 
 }  // namespace
 
+std::array<double, 2> Light::falloff_bends() const {
+  const double co = std::cos(outer_cone), ci = std::cos(inner_cone);
+  return {co, co + std::max(kMinConeCosineGap, ci - co)};
+}
+
 double Light::falloff(const Vec3& unit_dir, const Vec3& axis) const {
   if (kind != LightKind::Spot) return 1.0;
   const double co = std::cos(outer_cone), ci = std::cos(inner_cone);
@@ -94,6 +99,24 @@ Spectrum textured(const std::vector<Texture>& textures, const Triangle& t, const
 }
 
 }  // namespace
+
+Medium Material::interior() const {
+  const Spectrum t = extinction();
+  Medium m;
+  m.g = scatter_anisotropy;
+  for (int c = 0; c < 3; ++c) {
+    m.sigma_s[c] = std::isfinite(t[c]) ? scatter_albedo[c] * t[c] : 0.0;
+    m.sigma_a[c] = scatter_albedo[c] == 0.0 ? t[c] : t[c] - m.sigma_s[c];
+  }
+  return m;
+}
+
+Medium Scene::medium(int medium) const {
+  if (medium >= 0) return materials[medium].interior();
+  return fog ? fog->medium : Medium{};
+}
+
+const Bounds3* Scene::medium_box(int medium) const { return medium < 0 && fog ? &fog->box : nullptr; }
 
 Spectrum Scene::albedo(int tri, const Vec3& x) const {
   const Triangle& t = triangles[tri];

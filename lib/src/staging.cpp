@@ -57,11 +57,30 @@ class Stager {
     }
     if (scene_.cameras.empty() || options_.look_from || options_.look_at) add_camera();
     if (options_.floor) add_floor();
+    if (options_.fog) add_fog(*options_.fog);
     scene_.finalise();
     return std::move(out_);
   }
 
  private:
+  void add_fog(const Medium& m) {
+    for (int c = 0; c < 3; ++c)
+      if (!(m.sigma_s[c] >= 0.0 && std::isfinite(m.sigma_s[c]) && m.sigma_a[c] >= 0.0 && std::isfinite(m.sigma_a[c])))
+        throw SceneError(scene_.source + ": fog: the scattering and absorption coefficients must be finite numbers "
+                                         ">= 0 (1/m)");
+    if (!(std::abs(m.g) < 1.0)) throw SceneError(scene_.source + ": fog: the anisotropy g must lie in (-1, 1)");
+    Bounds3 box = model_bounds(scene_);
+    if (box.empty()) box.extend(model_.centre);
+    for (const Light& l : scene_.lights)
+      if (l.kind != LightKind::Directional) box.extend(l.position);
+    for (const Camera& c : scene_.cameras) box.extend(c.position);
+    scene_.fog = Fog{m, box};
+    out_.notes.push_back("fog (scattering " + short_number(m.sigma_s.x) + "/m, absorption " +
+                         short_number(m.sigma_a.x) + "/m, g " + short_number(m.g) + ") fills the box from " +
+                         point_text(box.lo) + " to " + point_text(box.hi) +
+                         ": the model, its point and spot lights and its cameras");
+  }
+
   std::string light_units(bool intensity) const {
     if (options_.light_units == LightUnits::Photometric) return intensity ? " cd" : " lux";
     return intensity ? " W/sr" : " W/m^2";

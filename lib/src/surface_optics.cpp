@@ -66,15 +66,6 @@ int medium_beyond(int current, int material, const Material& mat, bool front) {
   return front ? material : -1;
 }
 
-double path_in_medium(const Vec3& travel, const PointPlane& entry, const Vec3& x) {
-  const Vec3 o = entry.a.p;
-  const Vec3 n = glm::cross(entry.b - o, entry.c - o);
-  const Vec3& d = travel;
-  // The ray meets the entry plane at x - s d.
-  const double s = glm::dot(n, x - o) / glm::dot(n, d);
-  return std::isfinite(s) ? std::max(0.0, s) * glm::length(d) : 0.0;
-}
-
 Spectrum transmittance(const Spectrum& extinction, double length) {
   Spectrum t;
   for (int c = 0; c < 3; ++c) t[c] = extinction[c] == 0.0 || length <= 0.0 ? 1.0 : std::exp(-extinction[c] * length);

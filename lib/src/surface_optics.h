@@ -83,11 +83,6 @@ Interface interface_at(const Material& material, const Vec3& geometric, const Ve
 // keep it too.
 int medium_beyond(int current, int material, const Material& mat, bool front);
 
-// Length of the path inside a medium, from the plane `entry` (where a beam
-// entered it) to the point x, along the beam's ray through x, whose light
-// travels along `travel` (any length).
-double path_in_medium(const Vec3& travel, const PointPlane& entry, const Vec3& x);
-
 // Beer-Lambert: the fraction of light left after `length` in a medium with
 // extinction coefficients `extinction` (1/m per channel).
 Spectrum transmittance(const Spectrum& extinction, double length);

@@ -9,6 +9,7 @@
 #include "frustra/tracer.h"
 
 #include "frustra/lights.h"
+#include "frustra/medium.h"
 #include "ray_field.h"
 #include "splitter.h"
 #include "floating_point.h"
@@ -39,6 +40,7 @@ double magnitude(const Spectrum& s) { return std::abs(s.x) + std::abs(s.y) + std
 // What the light pass made of a beam and everything it spawned.
 struct BeamResult {
   std::vector<const Footprint*> footprints;  // in the light pass's arenas
+  std::vector<Shaft> shafts;                 // in scattering media only
   LedgerEntry ledger;
   TraceStats stats;
 
@@ -49,6 +51,8 @@ struct BeamResult {
     else footprints.insert(footprints.end(), std::make_move_iterator(o.footprints.begin()),
                            std::make_move_iterator(o.footprints.end()));
     std::vector<const Footprint*>().swap(o.footprints);
+    shafts.insert(shafts.end(), std::make_move_iterator(o.shafts.begin()), std::make_move_iterator(o.shafts.end()));
+    std::vector<Shaft>().swap(o.shafts);
     ledger += o.ledger;
     stats += o.stats;
   }
@@ -222,6 +226,13 @@ struct SplitSink {
 
   void escape(const Spectrum& f) { out.ledger.escaped += f, ended += sum(f); }
   void absorb(const Spectrum& f) { out.ledger.absorbed += f, ended += sum(f); }
+  // Light a medium took: `scattered_share` of it scattered, the rest absorbed.
+  void lose(const Spectrum& f, const Spectrum& scattered_share) {
+    const Spectrum s = f * scattered_share;
+    out.ledger.scattered += s;
+    out.ledger.absorbed += f - s;
+    ended += sum(f);
+  }
   void deposit(const Spectrum& f) { out.ledger.deposited += f, ended += sum(f); }
   void cull(const Spectrum& f) { out.ledger.culled += f, ++out.stats.culled, ended += sum(f); }
   void truncate(const Spectrum& f) { out.ledger.truncated += f, ++out.stats.truncated, ended += sum(f); }
@@ -266,6 +277,8 @@ class LightPass {
   LightPass(const Scene& scene, const TraceOptions& options, std::vector<double> light_flux)
       : scene_(scene), options_(options), light_flux_(std::move(light_flux)) {
     for (double f : light_flux_) total_flux_ += f;
+    media_.push_back(scene.medium(-1));
+    for (int m = 0; m < int(scene.materials.size()); ++m) media_.push_back(scene.medium(m));
   }
 
   // The arenas the footprints lie in, handed over once the pass is done.
@@ -484,13 +497,61 @@ class LightPass {
   }
 
   // What meets nothing escapes; a converging beam's light goes on past its focus.
+  // In a medium, what escapes is what is left of it where it leaves the
+  // medium's box (the fog's; a solid's interior has none, and takes it all).
   void book_escaped(const Beam& beam, const SplitResult& split, const PartFluxes& parts, double scale,
                     SplitSink& sink) const {
+    const bool in_medium = attenuates(beam);
     for (std::size_t i = 0; i < parts.escaped.size(); ++i) {
       const Spectrum flux = parts.escaped[i] * scale;
+      if (scatters(beam)) record_shaft(beam, split.escaped[i], -1, scale, sink);
       if (beam.converging) go_past_focus(beam, split.escaped[i], flux, sink);
-      else sink.escape(flux);
+      else if (!in_medium) sink.escape(flux);
+      else {
+        const Spectrum left = attenuated_flux(beam, split.escaped[i], flux, true);
+        sink.lose(flux - left, medium_of(beam).scattered_share());
+        sink.escape(left);
+      }
     }
+  }
+
+  // The medium the beam travels in, and whether it takes light or scatters
+  // it. A solid's interior counts once the beam entered it (has a start);
+  // the fog from the light on.
+  const Medium& medium_of(const Beam& beam) const { return media_[std::size_t(beam.medium + 1)]; }
+  bool attenuates(const Beam& beam) const {
+    return (beam.medium < 0 || beam.start) && medium_of(beam).attenuates();
+  }
+  bool scatters(const Beam& beam) const { return (beam.medium < 0 || beam.start) && medium_of(beam).scatters(); }
+  LightPath light_path(const Beam& beam) const {
+    return {beam.apex, beam.converging, beam.start ? &*beam.start : nullptr, scene_.medium_box(beam.medium)};
+  }
+
+  // The shaft the beam lights through `section` (a fragment on `triangle`, or
+  // an escaped piece: -1), its intensity scaled by `scale` as its flux is.
+  void record_shaft(const Beam& beam, const ConvexPolygon& section, int triangle, double scale,
+                    SplitSink& sink) const {
+    // Fragments come from the splitter in either winding: the shaft's sides
+    // face inwards only in the beam's (exactly decided). A repeated vertex
+    // would give a side no plane; a section with fewer than three distinct
+    // ones has no volume.
+    ConvexPolygon oriented;
+    for (const Vec3& v : section.v)
+      if (oriented.v.empty() || v != oriented.v.back()) oriented.v.push_back(v);
+    while (oriented.v.size() > 1 && oriented.v.back() == oriented.v.front()) oriented.v.pop_back();
+    if (oriented.empty()) return;
+    orient_positive(oriented, beam.apex);
+    Shaft& s = sink.out.shafts.emplace_back();
+    s.apex = beam.apex;
+    s.converging = beam.converging;
+    s.section = std::move(oriented.v);
+    s.triangle = triangle;
+    s.near = beam.near;
+    s.start = beam.start;
+    s.intensity = beam.intensity * scale;
+    s.axis = beam.axis;
+    s.light = beam.light;
+    s.medium = beam.medium;
   }
 
   // The light of a converging beam that meets nothing on the way to its apex
@@ -535,8 +596,7 @@ class LightPass {
   // medium the beam travels in if that attenuates (book_in_medium).
   void book_fragments(const Beam& beam, SplitResult& split, const PartFluxes& parts, double scale,
                       SplitSink& sink) {
-    const bool in_medium =
-        beam.medium >= 0 && beam.start && scene_.materials[beam.medium].attenuates();
+    const bool in_medium = attenuates(beam);
     for (std::size_t i = 0; i < split.fragments.size(); ++i) {
       Fragment& frag = split.fragments[i];
       if (frag.polygon.empty()) continue;  // recut to nothing (see land)
@@ -545,6 +605,7 @@ class LightPass {
       const FragmentHit hit{beam, frag.triangle, tri, scene_.materials[tri.material], frag.front, at,
                             scale * at.density};
       const Spectrum flux = parts.fragments[i] * scale;
+      if (scatters(beam)) record_shaft(beam, frag.polygon, frag.triangle, hit.scale, sink);
       if (in_medium) book_in_medium(hit, frag.polygon, flux, sink);
       else book_fragment(hit, frag.polygon, flux, 1.0, sink);
     }
@@ -746,9 +807,10 @@ class LightPass {
       f.axis = beam.axis;
       f.converging = beam.converging;
       d.section = hit.at.recut ? hit.at.section() : beam.base();
-      if (beam.medium >= 0 && beam.start && scene_.materials[beam.medium].attenuates()) {
+      if (attenuates(beam)) {
         d.medium_entry = beam.start;
-        f.extinction = scene_.materials[beam.medium].extinction();
+        f.extinction = medium_of(beam).extinction();
+        f.in_fog = beam.medium < 0;
       }
     }
     drafts.back().pieces.push_back(std::move(piece));
@@ -774,26 +836,18 @@ class LightPass {
   }
 
   // A fragment reached through an attenuating medium (Beer-Lambert over the
-  // path from the beam's near plane, where it entered). On a diffuse surface
-  // the footprint applies the transmittance exactly at each point; the ledger
-  // and any child beams (which need one intensity) take it at the centroids of
-  // pieces small enough that it varies by no more than the tolerance over
-  // each. What the medium takes is booked as absorbed.
+  // path from where the beam's light entered it: see LightPath). On a diffuse
+  // surface the footprint applies the transmittance exactly at each point;
+  // the ledger and any child beams (which need one intensity) take it at the
+  // centroids of pieces small enough that it varies by no more than the
+  // tolerance over each. What the medium takes is booked as absorbed and
+  // scattered, by the medium's albedo.
   void book_in_medium(const FragmentHit& hit, ConvexPolygon& polygon, const Spectrum& flux, SplitSink& sink) {
     const Beam& beam = hit.beam;
-    const Spectrum k = scene_.materials[beam.medium].extinction();
     std::vector<std::pair<ConvexPolygon, Spectrum>> pieces;
-    attenuated_pieces(beam, k, polygon, 0, pieces);
-    Spectrum left(0.0), arrived(0.0);
-    for (const auto& [piece, t] : pieces) {
-      const Spectrum f = beam.intensity * measure(beam, piece) * hit.scale;
-      arrived += f;
-      left += f * t;
-    }
-    // The pieces' fluxes add up to the fragment's to rounding: book exactly it.
-    // (A band's channel may be negative, so test for zero, not for > 0.)
-    for (int c = 0; c < 3; ++c) left[c] = arrived[c] != 0.0 ? left[c] * flux[c] / arrived[c] : 0.0;
-    sink.absorb(flux - left);
+    attenuated_pieces(beam, polygon, false, 0, pieces);
+    const Spectrum left = attenuated_flux(beam, pieces, flux, hit.scale);
+    sink.lose(flux - left, medium_of(beam).scattered_share());
     if (surface_response(hit.material, hit.front) == SurfaceResponse::Diffuse) {
       book_fragment(hit, polygon, left, 1.0, sink);
       return;
@@ -807,23 +861,52 @@ class LightPass {
     }
   }
 
+  // What is left of `flux`, the light of the beam through `pieces` (with
+  // their transmittances: attenuated_pieces) scaled by `scale`: exactly
+  // `flux` where nothing is taken.
+  Spectrum attenuated_flux(const Beam& beam, const std::vector<std::pair<ConvexPolygon, Spectrum>>& pieces,
+                           const Spectrum& flux, double scale) const {
+    Spectrum left(0.0), arrived(0.0);
+    for (const auto& [piece, t] : pieces) {
+      const Spectrum f = beam.intensity * measure(beam, piece) * scale;
+      arrived += f;
+      left += f * t;
+    }
+    // The pieces' fluxes add up to the fragment's to rounding: book exactly it.
+    // (A band's channel may be negative, so test for zero, not for > 0.)
+    for (int c = 0; c < 3; ++c) left[c] = arrived[c] != 0.0 ? left[c] * flux[c] / arrived[c] : 0.0;
+    return left;
+  }
+  // The same for light that escapes through `piece`, to the medium's edge.
+  Spectrum attenuated_flux(const Beam& beam, const ConvexPolygon& piece, const Spectrum& flux, bool escaping) const {
+    std::vector<std::pair<ConvexPolygon, Spectrum>> pieces;
+    attenuated_pieces(beam, piece, escaping, 0, pieces);
+    return attenuated_flux(beam, pieces, flux, 1.0);
+  }
+
   // Cuts `poly` (up to max_fragment_subdivision times) until the transmittance
-  // along the beam's path inside its medium varies by no more than the
+  // along the beam's path inside its medium (to the polygon, or when
+  // `escaping` through it to the medium's edge) varies by no more than the
   // tolerance over each piece; each piece comes with it at its centroid.
-  void attenuated_pieces(const Beam& beam, const Spectrum& extinction, const ConvexPolygon& poly, int depth,
+  void attenuated_pieces(const Beam& beam, const ConvexPolygon& poly, bool escaping, int depth,
                          std::vector<std::pair<ConvexPolygon, Spectrum>>& out) const {
+    const LightPath path = light_path(beam);
+    const Spectrum extinction = medium_of(beam).extinction();
+    auto at = [&](const Vec3& p) {
+      return transmittance(extinction, escaping ? path.length_through(p) : path.length_to(p));
+    };
     Spectrum lo(1.0), hi(0.0);
     for (const Vec3& p : poly.v) {
-      const Spectrum t = transmittance(extinction, path_in_medium(beam.travel(p), *beam.start, p));
+      const Spectrum t = at(p);
       lo = glm::min(lo, t);
       hi = glm::max(hi, t);
     }
     const Spectrum spread = hi - lo;
     if (std::max({spread.x, spread.y, spread.z}) > options_.tolerance && depth < options_.max_fragment_subdivision) {
-      for (const ConvexPolygon& sub : subdivide(poly)) attenuated_pieces(beam, extinction, sub, depth + 1, out);
+      for (const ConvexPolygon& sub : subdivide(poly)) attenuated_pieces(beam, sub, escaping, depth + 1, out);
       return;
     }
-    out.emplace_back(poly, transmittance(extinction, path_in_medium(beam.travel(poly.centroid()), *beam.start, poly.centroid())));
+    out.emplace_back(poly, at(poly.centroid()));
   }
 
   // A glass piece (a fragment, or part of one cut for accuracy, `depth` times):
@@ -1106,6 +1189,7 @@ class LightPass {
 
   const Scene& scene_;
   const TraceOptions& options_;
+  std::vector<Medium> media_;  // by medium index + 1: the air's first
   tbb::enumerable_thread_specific<FootprintArena> arenas_;  // where each thread stores its footprints
   std::vector<double> light_flux_;
   double total_flux_ = 0.0;
@@ -1211,6 +1295,7 @@ LightTransport trace_lights(const Scene& scene, const TraceOptions& options) {
     all.append(std::move(results[i]));
   }
   out.footprints = footprint_list(std::move(all.footprints), pass.take_arenas());
+  out.shafts = std::move(all.shafts);
   out.stats = all.stats;
   out.stats.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -3,8 +3,8 @@
 // A footprint is one beam's visible part of one receiver triangle: convex
 // pieces with the beam's apex and intensity, so that the irradiance at any of
 // their points is E = I f(w) cos(theta) / r^2 exactly (E = E0 cos(theta) from
-// an apex at infinity; times the Beer-Lambert transmittance of the path from
-// where the beam entered a medium), with no light map and no
+// an apex at infinity; times the Beer-Lambert transmittance of the path
+// through a medium), with no light map and no
 // resolution. The index answers "what irradiance reaches this point of this
 // triangle" for the camera pass.
 #pragma once
@@ -47,11 +47,13 @@ struct FRUSTRA_API Footprint {
   // the fragments the true rays left (so that the pieces show the flux booked
   // for them). 1 otherwise.
   double density = 1.0;
-  // Inside an attenuating medium: where the beam entered it (null outside
-  // one), and the medium's extinction, so that Beer-Lambert is applied
-  // exactly at each point.
-  const PointPlane* medium_entry = nullptr;
+  // Through an attenuating medium: its extinction (0: none), where the
+  // beam's light entered it (null: from the light itself), and whether it is
+  // the fog (its path counts inside the fog's box only), so that Beer-Lambert
+  // is applied exactly at each point (LightPath, medium.h).
   Spectrum extinction{0.0};
+  const PointPlane* medium_entry = nullptr;
+  bool in_fog = false;
   std::string_view beam;              // the id of the beam that deposited it (see Beam::id)
   PolygonView beam_section;           // the beam's corners, for the half-open rule
   PolygonList pieces;                 // convex, on the triangle, inside positive

@@ -1,6 +1,6 @@
 // The ledger: where every watt of every light went. The light pass books each
 // beam ending under one term, so that for each light and band
-//   emitted = deposited + escaped + absorbed + culled + truncated
+//   emitted = deposited + escaped + absorbed + scattered + culled + truncated
 // holds to rounding. A mismatch beyond rounding is a bug, and is reported.
 #pragma once
 
@@ -22,10 +22,13 @@ struct FRUSTRA_API LedgerEntry {
   // taken by the backs of one-sided surfaces, mirrors (1 - their colour)
   // and attenuating media
   Spectrum absorbed{0.0};
+  // scattered out of the beams by a medium (medium.h): single scattering
+  // brings some of it to the camera (shafts.h), and follows it no further
+  Spectrum scattered{0.0};
   Spectrum culled{0.0};     // beams below the flux threshold
   Spectrum truncated{0.0};  // beams stopped by the depth cap or the beam budget
 
-  Spectrum accounted() const { return deposited + escaped + absorbed + culled + truncated; }
+  Spectrum accounted() const { return deposited + escaped + absorbed + scattered + culled + truncated; }
   // |emitted - accounted| / emitted, summed over bands (0 when nothing is emitted).
   double rel_imbalance() const;
   LedgerEntry& operator+=(const LedgerEntry& o);

@@ -7,6 +7,7 @@
 #include "frustra/footprints.h"
 #include "frustra/kernel.h"
 #include "frustra/scene.h"
+#include "frustra/shafts.h"
 #include "frustra/spectrum.h"
 
 #include <cstdint>
@@ -59,5 +60,10 @@ FRUSTRA_API void sample_grid(int spp, int& nx, int& ny);
 
 FRUSTRA_API Film render_camera(const Scene& scene, const FootprintIndex& footprints,
                    const RenderOptions& options, CameraStats* stats = nullptr);
+// The same, adding what scattering media send towards the camera from the
+// light pass's shafts (single scattering, shafts.h); `shafts` must have been
+// built for `scene`.
+FRUSTRA_API Film render_camera(const Scene& scene, const FootprintIndex& footprints, const ShaftIndex& shafts,
+                               const RenderOptions& options, CameraStats* stats = nullptr);
 
 }  // namespace frustra

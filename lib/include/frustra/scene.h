@@ -7,6 +7,7 @@
 
 #include "frustra/bvh.h"
 #include "frustra/math.h"
+#include "frustra/medium.h"
 #include "frustra/spectrum.h"
 #include "frustra/texture.h"
 #include "frustra/triangle.h"
@@ -54,6 +55,12 @@ struct FRUSTRA_API Material {
   Spectrum attenuation_color{1.0};
   double attenuation_distance = std::numeric_limits<double>::infinity();
 
+  // The draft KHR_materials_volume_scatter: of the light the solid takes,
+  // the share it scatters (multiscatterColor, read as the single-scattering
+  // albedo) and the phase function's anisotropy (scatterAnisotropy).
+  Spectrum scatter_albedo{0.0};
+  double scatter_anisotropy = 0.0;
+
   bool attenuates() const {
     return std::isfinite(attenuation_distance) && attenuation_color != Spectrum(1.0);
   }
@@ -64,6 +71,8 @@ struct FRUSTRA_API Material {
     for (int c = 0; c < 3; ++c) k[c] = -std::log(attenuation_color[c]) / attenuation_distance;
     return k;
   }
+  // The medium inside the solid: its extinction split by the scattering albedo.
+  Medium interior() const;
   bool dispersive() const { return dispersion > 0.0; }
   // The ior at wavelength lambda (nm), by KHR_materials_dispersion's formula:
   // n = max(n_d + (n_d - 1) / V (523655 / lambda^2 - 1.5168), 1), V = 20 / D.
@@ -91,6 +100,9 @@ struct FRUSTRA_API Light {
   double falloff(const Vec3& unit_dir) const { return falloff(unit_dir, direction); }
   // The same about another axis: the spot axis as a mirror image sees it.
   double falloff(const Vec3& unit_dir, const Vec3& axis) const;
+  // The cosines (to the axis) where a spot's falloff bends: the outer cone,
+  // where it starts from 0, and where it reaches 1. Smooth between them.
+  std::array<double, 2> falloff_bends() const;
   // Radiant flux, W per band.
   Spectrum flux() const;
 };
@@ -128,6 +140,8 @@ struct FRUSTRA_API Scene {
   // The environment the lights were cut from (environment.h), seen by camera
   // rays that leave the scene; none: they see black.
   std::shared_ptr<const EnvironmentMap> environment;
+  // The fog filling a box of the air (medium.h); none: the air is clear.
+  std::optional<Fog> fog;
   std::size_t degenerate_triangles = 0;  // zero-area triangles left out
   std::vector<std::string> warnings;     // what was ignored or assumed while loading
   Bvh bvh;
@@ -153,6 +167,11 @@ struct FRUSTRA_API Scene {
   // Whether triangle `tri` is there at its point x: not a hole of its
   // material's alpha mask.
   bool opaque_at(int tri, const Vec3& x) const;
+  // The medium light travels through with medium index `medium` (a glass
+  // material's, see Beam::medium; -1: the air, foggy or clear), and the box it
+  // fills (null: unbounded, a solid's interior entered through its surface).
+  Medium medium(int medium) const;
+  const Bounds3* medium_box(int medium) const;
   // The camera whose name or node name is `name`, or the first one; throws
   // SceneError when there is none.
   const Camera& camera(const std::string& name = {}) const;

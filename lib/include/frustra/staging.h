@@ -14,7 +14,10 @@
 //    look-at point, far enough that the model's bounding sphere fills the
 //    view's height), aimed at the look-at point (default: the model's centre);
 //  - a floor when asked for: a diffuse square, its front up, at the model's
-//    lowest point, kFloorHalfSize bounding radii to each side.
+//    lowest point, kFloorHalfSize bounding radii to each side;
+//  - fog when asked for: the medium filling the smallest box that holds the
+//    model (and the floor), its point and spot lights and its cameras, so
+//    that light shafts reach from the lights to the camera.
 #pragma once
 
 #include "frustra/export.h"
@@ -77,6 +80,8 @@ struct FRUSTRA_API StagingOptions {
   bool floor = false;
   std::optional<Vec3> look_from, look_at;
   std::optional<double> yfov;  // radians, for the staged camera
+  // A medium to fill the air with (sigma_s, sigma_a >= 0 and finite, |g| < 1).
+  std::optional<Medium> fog;
 };
 
 struct FRUSTRA_API Staging {
@@ -88,7 +93,8 @@ struct FRUSTRA_API Staging {
 // Adds to `scene` (a loaded scene) what `options` ask for and what it lacks by
 // the rules above, and finalises it. Throws SceneError for a request that
 // cannot be met (a zero sun direction, a look-from point equal to the look-at
-// point, a number that is not finite, a black environment map) and IoError
+// point, a number that is not finite, a black environment map, fog with a
+// negative coefficient or |g| >= 1) and IoError
 // for an environment map that cannot be read.
 FRUSTRA_API Staging stage_scene(Scene& scene, const StagingOptions& options);
 

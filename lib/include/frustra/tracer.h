@@ -10,6 +10,7 @@
 #include "frustra/kernel.h"
 #include "frustra/ledger.h"
 #include "frustra/scene.h"
+#include "frustra/shafts.h"
 #include "frustra/spectrum.h"
 #include "frustra/beam.h"
 #include "frustra/fragment.h"
@@ -133,6 +134,9 @@ struct FRUSTRA_API TraceStats {
 
 struct FRUSTRA_API LightTransport {
   FootprintList footprints;
+  // The volumes lit inside scattering media (the fog, scattering solids), in
+  // the pass's order: what the camera pass sees scattered (shafts.h).
+  std::vector<Shaft> shafts;
   Ledger ledger;
   TraceStats stats;
 };
