@@ -27,7 +27,8 @@ add_executable(frustra_tests
   staging_test.cpp
   material_test.cpp
   environment_test.cpp
-  camera_test.cpp)
+  camera_test.cpp
+  fog_test.cpp)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(tinyobjloader CONFIG REQUIRED)
 # CGAL: the predicates' exact stage is checked against its exact predicate.
@@ -90,6 +91,9 @@ bad_input(fov_out_of_range "--fov" ${BAD}/valid_minimal.gltf -o ${OUT} --fov 180
 bad_input(env_missing "does_not_exist.hdr: no such file" ${BAD}/valid_minimal.gltf -o ${OUT} --env ${BAD}/does_not_exist.hdr)
 bad_input(env_not_hdr "not an OpenEXR or Radiance HDR image" ${BAD}/valid_minimal.gltf -o ${OUT} --env ${BAD}/valid_minimal.gltf)
 bad_input(env_lights_zero "--env-lights" ${BAD}/valid_minimal.gltf -o ${OUT} --env ${PROJECT_SOURCE_DIR}/data/env/sky_32x16.hdr --env-lights 0)
+bad_input(fog_not_a_list "--fog: expected SIGMA_S\\[,SIGMA_A\\[,G\\]\\]" ${BAD}/valid_minimal.gltf -o ${OUT} --fog 0.1,0.2,0.3,0.4)
+bad_input(fog_negative "fog: the scattering and absorption coefficients must be finite numbers >= 0" ${BAD}/valid_minimal.gltf -o ${OUT} --fog 0.1,-1)
+bad_input(fog_anisotropy "fog: the anisotropy g must lie in \\(-1, 1\\)" ${BAD}/valid_minimal.gltf -o ${OUT} --fog 0.1,0,1)
 bad_input(unknown_kernel "--kernel: .*not in" ${PROJECT_SOURCE_DIR}/data/refs/s1_plane_point.gltf -o ${OUT} --kernel float)
 
 # Files without a light or a camera render: what is added is announced.
@@ -105,6 +109,8 @@ foreach(asset Avocado WaterBottle GlassBrokenWindow WaterBottleTextured)
 endforeach()
 staged(environment "added 16 suns \\('env 1' to 'env 16'\\) cut from the environment map .*sky_32x16.hdr \\(32x16\\)"
   ${LOADER}/no_light.gltf -o ${OUT} --env ${PROJECT_SOURCE_DIR}/data/env/sky_32x16.hdr --env-lights 16 --floor)
+staged(fog "fog \\(scattering 0.2/m, absorption 0.05/m, g 0.3\\) fills the box from .*single scattering: [0-9]+ shafts"
+  ${LOADER}/no_light.gltf -o ${OUT} --fog 0.2,0.05,0.3 --point 0,2,1)
 foreach(file default_cube.glb painted_plane.gltf)
   staged(blender_${file} "the scene has no light: added 'default sun'" ${PROJECT_SOURCE_DIR}/data/blender/${file} -o ${OUT})
 endforeach()

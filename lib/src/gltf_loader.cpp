@@ -39,12 +39,12 @@ namespace {
 const std::set<std::string> kSupportedExtensions = {
     "KHR_lights_punctual",      "KHR_materials_transmission", "KHR_materials_ior",
     "KHR_materials_volume",     "KHR_materials_dispersion",   "KHR_materials_emissive_strength",
-    "KHR_mesh_quantization",    "KHR_texture_transform",
+    "KHR_mesh_quantization",    "KHR_texture_transform",      "KHR_materials_volume_scatter",
 };
 // Material extensions read by this loader (the others are ignored with a warning).
 const std::set<std::string> kMaterialExtensions = {
     "KHR_materials_transmission", "KHR_materials_ior", "KHR_materials_volume",
-    "KHR_materials_dispersion", "KHR_materials_emissive_strength",
+    "KHR_materials_dispersion", "KHR_materials_emissive_strength", "KHR_materials_volume_scatter",
 };
 // Roughness up to which a mirror or glass is smooth (shared/SCENES.md), and
 // up to which it is nearly so: frustra renders only perfectly smooth specular
@@ -520,7 +520,7 @@ void Loader::load_materials() {
     double emissive_strength = 1.0;
     double transmission = 0.0;
     int transmission_texture = -1;
-    bool volume = false;
+    bool volume = false, scatter = false;
     for (const auto& [ext, value] : src.extensions) {
       if (!kMaterialExtensions.count(ext)) {
         warn(element + " ('" + mat.name + "'): extension '" + ext + "' is ignored");
@@ -554,6 +554,26 @@ void Loader::load_materials() {
             fail(element, "KHR_materials_volume.attenuationColor must be numbers in [0, 1]");
         if (!(mat.attenuation_distance > 0.0))
           fail(element, "KHR_materials_volume.attenuationDistance must be a positive number");
+      }
+      if (ext == "KHR_materials_volume_scatter") {
+        // A draft (KhronosGroup/glTF#2453): its multiple-scattering albedo is
+        // read as the single-scattering one, and light scatters once.
+        scatter = true;
+        if (value.Has("multiscatterColor")) {
+          const tinygltf::Value& c = value.Get("multiscatterColor");
+          if (!c.IsArray() || c.ArrayLen() != 3)
+            fail(element, "KHR_materials_volume_scatter.multiscatterColor must be an array of 3 numbers");
+          for (int k = 0; k < 3; ++k) {
+            const tinygltf::Value& x = c.Get(k);
+            mat.scatter_albedo[k] = x.IsNumber() ? x.GetNumberAsDouble() : -1.0;
+          }
+        }
+        for (int k = 0; k < 3; ++k)
+          if (!(mat.scatter_albedo[k] >= 0.0 && mat.scatter_albedo[k] <= 1.0))
+            fail(element, "KHR_materials_volume_scatter.multiscatterColor must be numbers in [0, 1]");
+        mat.scatter_anisotropy = number(value, "scatterAnisotropy", 0.0);
+        if (!(std::abs(mat.scatter_anisotropy) < 1.0))
+          fail(element, "KHR_materials_volume_scatter.scatterAnisotropy must be a number in (-1, 1)");
       }
       if (ext == "KHR_materials_dispersion") mat.dispersion = number(value, "dispersion", 0.0);
       if (ext == "KHR_materials_emissive_strength")
@@ -610,6 +630,17 @@ void Loader::load_materials() {
       warn(named + ": rough or partial metal/glass (roughness " + short_number(roughness) + ", metalness " +
            short_number(metallic) + ", transmission " + short_number(transmission) +
            ") is rendered as diffuse");
+    }
+    if (scatter) {
+      if (mat.kind != MaterialKind::Glass || mat.thin_walled || !mat.attenuates()) {
+        warn(named + ": KHR_materials_volume_scatter is ignored: it scatters inside a glass solid with an "
+             "attenuation (KHR_materials_transmission, KHR_materials_volume with thicknessFactor > 0 and "
+             "an attenuationDistance)");
+        mat.scatter_albedo = Spectrum(0.0);
+      } else {
+        warn(named + ": KHR_materials_volume_scatter is a draft: multiscatterColor is read as the "
+             "single-scattering albedo, and light is scattered once (single scattering)");
+      }
     }
     if (mat.kind != MaterialKind::Diffuse && roughness > kSmoothRoughness)
       warn(named + ": roughness " + short_number(roughness) + " is rendered perfectly smooth (frustra's " +
