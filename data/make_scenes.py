@@ -561,6 +561,23 @@ def glass_sphere_caustic():
                                                     "KHR_materials_volume"])
 
 
+def fog_shaft():
+    # A hard-edged spot light over a floor, a plate between them: in fog
+    # (frustra-render --fog), the cone of light and the plate's shadow shaft.
+    # bench/fog_ref.py renders it with Mitsuba 3's volumetric path tracer.
+    floor = quad((-3, 0, -3), (-3, 0, 3), (3, 0, 3), (3, 0, -3))
+    back = outward(quad((-3, 0, -2), (3, 0, -2), (3, 3, -2), (-3, 3, -2)), (0.0, 1.0, 1.0))
+    plate = quad((-0.35, 1.3, -0.25), (-0.35, 1.3, 0.25), (0.25, 1.3, 0.25), (0.25, 1.3, -0.25))
+    objects = [("floor", floor, 0), ("back_wall", back, 0), ("plate", plate, 1)]
+    mats = [diffuse("plaster", (0.6, 0.6, 0.6)), diffuse("plate", (0.3, 0.3, 0.3), double_sided=True)]
+    spot_pos = (0.0, 2.7, 0.0)
+    lights = [{"name": "spot", "type": "spot", "color": [1.0, 1.0, 1.0], "intensity": 20.0,
+               "spot": {"innerConeAngle": 0.499, "outerConeAngle": 0.5}}]
+    light_nodes = [{"name": "spot", "translation": list(spot_pos), "rotation": direction_quaternion((0.0, -1.0, -0.15)),
+                    "extensions": {"KHR_lights_punctual": {"light": 0}}}]
+    showcase("scenes/fog_shaft.gltf", objects, mats, lights, light_nodes, (2.6, 1.5, 4.2), (0.0, 1.0, -0.2), 0.75)
+
+
 def mirror_corridor():
     # Two facing mirrors (reflectance 0.85) with a lamp, a box and a ball
     # between them: the corridor of images ends at the depth cap, booked.
@@ -631,3 +648,4 @@ if __name__ == "__main__":
     micro_gobo()
     debug_mirror_floor()
     mirror_corridor()
+    fog_shaft()

@@ -22,19 +22,15 @@ constexpr int kMaxSlices = 16;
 // (2^12 pieces: far more than any smooth integrand needs).
 constexpr int kMaxQuadratureDepth = 12;
 
-// The 7-point Gauss and 15-point Kronrod rules on [-1, 1] (QUADPACK's qk15):
-// the Kronrod abscissae (the Gauss ones are the odd entries), their weights,
-// and the Gauss weights of the odd entries.
-constexpr std::array<double, 8> kKronrodX = {0.991455371120812639206854697526329, 0.949107912342758524526189684047851,
-                                             0.864864423359769072789712788640926, 0.741531185599394439863864773280788,
-                                             0.586087235467691130294144845693013, 0.405845151377397166906606412076961,
-                                             0.207784955007898467600689403773245, 0.0};
-constexpr std::array<double, 8> kKronrodW = {0.022935322010529224963732008058970, 0.063092092629978553290700663189204,
-                                             0.104790010322250183839876322541518, 0.140653259715525918745189590510238,
-                                             0.169004726639267902826583426598550, 0.190350578064785409913256402421014,
-                                             0.204432940075298892414161999234649, 0.209482141084727828012999174891714};
-constexpr std::array<double, 4> kGaussW = {0.129484966168869693270611432679082, 0.279705391489276667901467771423780,
-                                           0.381830050505118944950369775488975, 0.417959183673469387755102040816327};
+// The 3-point Gauss and 7-point Kronrod rules on [-1, 1]: the Kronrod
+// abscissae (the Gauss ones are the odd entries: +-sqrt(3/5) and 0), their
+// weights, and the Gauss weights of the odd entries. Seven evaluations per
+// piece: most shafts a ray crosses are thin, their integrands nearly linear.
+constexpr std::array<double, 4> kKronrodX = {0.960491268708020283423507092629080, 0.774596669241483377035853079956480,
+                                             0.434243749346802558002071502844628, 0.0};
+constexpr std::array<double, 4> kKronrodW = {0.104656226026467265193823857192073, 0.268488089868333440728569280666710,
+                                             0.401397414775962222905051818618432, 0.450916538658474142345110087045571};
+constexpr std::array<double, 2> kGaussW = {0.555555555555555555555555555555556, 0.888888888888888888888888888888889};
 
 double largest(const Spectrum& s) { return std::max({std::abs(s.x), std::abs(s.y), std::abs(s.z)}); }
 
@@ -48,8 +44,9 @@ Spectrum adaptive_quadrature(F&& f, double a, double b, double tolerance) {
   };
   auto rule = [&](double lo, double hi, Spectrum& error) {
     const double c = 0.5 * (lo + hi), h = 0.5 * (hi - lo);
-    Spectrum kronrod = f(c) * kKronrodW[7], gauss = f(c) * kGaussW[3];
-    for (int i = 0; i < 7; ++i) {
+    const Spectrum mid = f(c);
+    Spectrum kronrod = mid * kKronrodW[3], gauss = mid * kGaussW[1];
+    for (int i = 0; i < 3; ++i) {
       const Spectrum pair = f(c - h * kKronrodX[i]) + f(c + h * kKronrodX[i]);
       kronrod += pair * kKronrodW[i];
       if (i % 2 == 1) gauss += pair * kGaussW[i / 2];
@@ -258,6 +255,15 @@ std::uint64_t light_hash(const Shaft& s) {
 
 }  // namespace
 
+ShaftIndex::FloatBox::FloatBox(const Bounds3& b) {
+  for (int k = 0; k < 3; ++k) {
+    lo[k] = float(b.lo[k]);
+    if (double(lo[k]) > b.lo[k]) lo[k] = std::nextafter(lo[k], -std::numeric_limits<float>::infinity());
+    hi[k] = float(b.hi[k]);
+    if (double(hi[k]) < b.hi[k]) hi[k] = std::nextafter(hi[k], std::numeric_limits<float>::infinity());
+  }
+}
+
 ShaftIndex::ShaftIndex(const Scene& scene, std::span<const Shaft> shafts, double tolerance)
     : scene_(&scene), shafts_(shafts), tolerance_(tolerance) {
   prepared_.resize(shafts.size());
@@ -310,7 +316,7 @@ ShaftIndex::ShaftIndex(const Scene& scene, std::span<const Shaft> shafts, double
       if (b.empty()) continue;
       // Padded by rounding: the box is a construction, and must hold the shaft.
       const Vec3 pad = (glm::abs(b.lo) + glm::abs(b.hi)) * 1e-12 + 1e-300;
-      items_.push_back({{b.lo - pad, b.hi + pad}, std::uint32_t(i)});
+      items_.push_back({FloatBox(Bounds3{b.lo - pad, b.hi + pad}), std::uint32_t(i)});
     }
   }
   // The tree: boxes split at the median of their centres along the widest axis.
@@ -327,10 +333,10 @@ ShaftIndex::ShaftIndex(const Scene& scene, std::span<const Shaft> shafts, double
     tasks.pop_back();
     Bounds3 box, centres;
     for (std::uint32_t i = t.first; i < t.first + t.count; ++i) {
-      box.extend(items_[order_[i]].box);
-      centres.extend(items_[order_[i]].box.centre());
+      box.extend(items_[order_[i]].box.bounds());
+      centres.extend(items_[order_[i]].box.bounds().centre());
     }
-    nodes_[t.node].box = box;
+    nodes_[t.node].box = FloatBox(box);
     const Vec3 extent = centres.hi - centres.lo;
     const int axis = extent.x >= extent.y && extent.x >= extent.z ? 0 : extent.y >= extent.z ? 1 : 2;
     if (t.count <= kLeafSize || !(extent[axis] > 0.0)) {
@@ -341,7 +347,7 @@ ShaftIndex::ShaftIndex(const Scene& scene, std::span<const Shaft> shafts, double
     const std::uint32_t half = t.count / 2;
     auto begin = order_.begin() + t.first;
     std::nth_element(begin, begin + half, begin + t.count, [&](std::uint32_t a, std::uint32_t b) {
-      return items_[a].box.centre()[axis] < items_[b].box.centre()[axis];
+      return items_[a].box.bounds().centre()[axis] < items_[b].box.bounds().centre()[axis];
     });
     const std::uint32_t left = std::uint32_t(nodes_.size());
     nodes_.push_back({});
@@ -367,14 +373,14 @@ void ShaftIndex::for_each_crossing(const Ray& ray, double t0, double t1, int med
   while (!stack.empty()) {
     const Node& node = nodes_[stack.back()];
     stack.pop_back();
-    if (!overlaps(node.box, ray, inv, t0, t1)) continue;
+    if (!overlaps(node.box.bounds(), ray, inv, t0, t1)) continue;
     if (node.count == 0) {
       stack.push_back(node.first);
       stack.push_back(node.right);
       continue;
     }
     for (std::uint32_t k = node.first; k < node.first + node.count; ++k)
-      if (overlaps(items_[order_[k]].box, ray, inv, t0, t1)) candidates.push_back(items_[order_[k]].shaft);
+      if (overlaps(items_[order_[k]].box.bounds(), ray, inv, t0, t1)) candidates.push_back(items_[order_[k]].shaft);
   }
   std::sort(candidates.begin(), candidates.end());
   candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());

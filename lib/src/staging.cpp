@@ -74,6 +74,10 @@ class Stager {
     for (const Light& l : scene_.lights)
       if (l.kind != LightKind::Directional) box.extend(l.position);
     for (const Camera& c : scene_.cameras) box.extend(c.position);
+    // A margin, so that a camera or light at the box's edge is inside it.
+    const Vec3 margin = Vec3(kFogMargin * glm::length(box.hi - box.lo));
+    box.lo -= margin;
+    box.hi += margin;
     scene_.fog = Fog{m, box};
     out_.notes.push_back("fog (scattering " + short_number(m.sigma_s.x) + "/m, absorption " +
                          short_number(m.sigma_a.x) + "/m, g " + short_number(m.g) + ") fills the box from " +

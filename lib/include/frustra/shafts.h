@@ -97,13 +97,20 @@ class FRUSTRA_API ShaftIndex {
     std::uint32_t first_plane = 0, planes = 0;
     std::uint32_t group = 0;  // shafts with the same light (see inscattered) share it
   };
+  // A box in floats, rounded outwards: it holds the box it was made from.
+  struct FloatBox {
+    float lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+    FloatBox() = default;
+    explicit FloatBox(const Bounds3& b);
+    Bounds3 bounds() const { return {{lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]}}; }
+  };
   // A slice of a shaft, boxed: what the tree holds (see shafts.cpp).
   struct Item {
-    Bounds3 box;
+    FloatBox box;
     std::uint32_t shaft = 0;
   };
   struct Node {
-    Bounds3 box;
+    FloatBox box;
     std::uint32_t first = 0, count = 0, right = 0;  // leaf: count > 0 items from first; inner: children first, right
   };
   template <class Visit>

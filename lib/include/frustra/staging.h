@@ -16,8 +16,9 @@
 //  - a floor when asked for: a diffuse square, its front up, at the model's
 //    lowest point, kFloorHalfSize bounding radii to each side;
 //  - fog when asked for: the medium filling the smallest box that holds the
-//    model (and the floor), its point and spot lights and its cameras, so
-//    that light shafts reach from the lights to the camera.
+//    model (and the floor), its point and spot lights and its cameras, grown
+//    by kFogMargin of its diagonal on every side, so that light shafts reach
+//    from the lights to the camera and neither lies on the fog's edge.
 #pragma once
 
 #include "frustra/export.h"
@@ -50,6 +51,8 @@ inline constexpr double kDefaultAspect = 4.0 / 3.0;
 inline constexpr double kFloorHalfSize = 5.0;
 // The floor's diffuse albedo.
 inline constexpr double kFloorAlbedo = 0.8;
+// The margin of the fog's box, in its diagonals.
+inline constexpr double kFogMargin = 0.01;
 
 // A sun asked for: the direction towards it (any length but zero) and its
 // illuminance (lux, or W/m^2 with radiometric light units; default
