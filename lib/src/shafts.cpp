@@ -16,6 +16,8 @@ namespace frustra {
 namespace {
 
 constexpr std::uint32_t kLeafSize = 4;
+// Split planes tried per axis when the tree is built.
+constexpr int kSahBins = 16;
 // The most slices a shaft's box is cut into (see slice_boxes).
 constexpr int kMaxSlices = 16;
 // Halvings of a shaft's interval before its quadrature is taken as it stands
@@ -319,12 +321,20 @@ ShaftIndex::ShaftIndex(const Scene& scene, std::span<const Shaft> shafts, double
       items_.push_back({FloatBox(Bounds3{b.lo - pad, b.hi + pad}), std::uint32_t(i)});
     }
   }
-  // The tree: boxes split at the median of their centres along the widest axis.
+  // The tree: each node's boxes split along the axis and at the plane (of
+  // kSahBins per axis, by their centres) that minimise the surface area
+  // heuristic, the expected cost of a ray through the node; long thin shafts
+  // overlap, and a median split leaves most rays in both children.
   order_.resize(items_.size());
   std::iota(order_.begin(), order_.end(), 0u);
   if (order_.empty()) return;
   struct Task {
     std::uint32_t node, first, count;
+  };
+  auto area = [](const Bounds3& b) {
+    if (b.empty()) return 0.0;
+    const Vec3 e = b.hi - b.lo;
+    return e.x * e.y + e.y * e.z + e.z * e.x;
   };
   nodes_.push_back({});
   std::vector<Task> tasks{{0, 0, std::uint32_t(order_.size())}};
@@ -337,18 +347,55 @@ ShaftIndex::ShaftIndex(const Scene& scene, std::span<const Shaft> shafts, double
       centres.extend(items_[order_[i]].box.bounds().centre());
     }
     nodes_[t.node].box = FloatBox(box);
-    const Vec3 extent = centres.hi - centres.lo;
-    const int axis = extent.x >= extent.y && extent.x >= extent.z ? 0 : extent.y >= extent.z ? 1 : 2;
-    if (t.count <= kLeafSize || !(extent[axis] > 0.0)) {
+    auto leaf = [&] {
       nodes_[t.node].first = t.first;
       nodes_[t.node].count = t.count;
+    };
+    if (t.count <= kLeafSize) {
+      leaf();
       continue;
     }
-    const std::uint32_t half = t.count / 2;
+    int best_axis = -1, best_bin = 0;
+    double best_cost = double(t.count) * area(box);  // as a leaf
+    for (int axis = 0; axis < 3; ++axis) {
+      const double lo = centres.lo[axis], width = centres.hi[axis] - lo;
+      if (!(width > 0.0)) continue;
+      std::array<Bounds3, kSahBins> bins;
+      std::array<std::uint32_t, kSahBins> counts{};
+      for (std::uint32_t i = t.first; i < t.first + t.count; ++i) {
+        const Bounds3 b = items_[order_[i]].box.bounds();
+        const int k = std::min(kSahBins - 1, int((b.centre()[axis] - lo) / width * kSahBins));
+        bins[k].extend(b);
+        ++counts[k];
+      }
+      std::array<double, kSahBins> right_cost{};
+      Bounds3 acc;
+      std::uint32_t n = 0;
+      for (int k = kSahBins - 1; k > 0; --k) {
+        acc.extend(bins[k]);
+        n += counts[k];
+        right_cost[k] = n * area(acc);
+      }
+      acc = Bounds3{};
+      n = 0;
+      for (int k = 0; k + 1 < kSahBins; ++k) {
+        acc.extend(bins[k]);
+        n += counts[k];
+        const double cost = n * area(acc) + right_cost[k + 1];
+        if (n > 0 && n < t.count && cost < best_cost) best_cost = cost, best_axis = axis, best_bin = k;
+      }
+    }
+    if (best_axis < 0) {
+      leaf();
+      continue;
+    }
+    const double lo = centres.lo[best_axis], width = centres.hi[best_axis] - lo;
     auto begin = order_.begin() + t.first;
-    std::nth_element(begin, begin + half, begin + t.count, [&](std::uint32_t a, std::uint32_t b) {
-      return items_[a].box.bounds().centre()[axis] < items_[b].box.bounds().centre()[axis];
+    const auto middle = std::partition(begin, begin + t.count, [&](std::uint32_t i) {
+      return std::min(kSahBins - 1, int((items_[i].box.bounds().centre()[best_axis] - lo) / width * kSahBins)) <=
+             best_bin;
     });
+    const std::uint32_t half = std::uint32_t(middle - begin);
     const std::uint32_t left = std::uint32_t(nodes_.size());
     nodes_.push_back({});
     nodes_.push_back({});
@@ -368,8 +415,13 @@ void ShaftIndex::for_each_crossing(const Ray& ray, double t0, double t1, int med
     t0 = in.lo, t1 = in.hi;
   }
   const Vec3 inv = 1.0 / ray.dir;
-  // The shafts whose slices' boxes the ray meets, each once.
-  std::vector<std::uint32_t> stack{0}, candidates;
+  // Each shaft is clipped once, the first time the ray meets one of its
+  // slices' boxes: a per-thread stamp marks the shafts seen by this query.
+  thread_local std::vector<std::uint32_t> stamp, stack;
+  thread_local std::uint32_t query = 0;
+  if (stamp.size() < shafts_.size()) stamp.resize(shafts_.size(), query);
+  if (++query == 0) std::fill(stamp.begin(), stamp.end(), query++);
+  stack.assign(1, 0);
   while (!stack.empty()) {
     const Node& node = nodes_[stack.back()];
     stack.pop_back();
@@ -379,28 +431,32 @@ void ShaftIndex::for_each_crossing(const Ray& ray, double t0, double t1, int med
       stack.push_back(node.right);
       continue;
     }
-    for (std::uint32_t k = node.first; k < node.first + node.count; ++k)
-      if (overlaps(items_[order_[k]].box.bounds(), ray, inv, t0, t1)) candidates.push_back(items_[order_[k]].shaft);
-  }
-  std::sort(candidates.begin(), candidates.end());
-  candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
-  for (const std::uint32_t i : candidates) {
-    if (shafts_[i].medium != medium) continue;
-    const Prepared& p = prepared_[i];
-    double lo = t0, hi = t1;
-    for (std::uint32_t j = p.first_plane; j < p.first_plane + p.planes && lo < hi; ++j) {
-      const Plane& pl = planes_[j];
-      const double rate = glm::dot(pl.n, ray.dir), inside = glm::dot(pl.n, ray.origin) - pl.offset;
-      if (rate == 0.0) {
-        if (inside < 0.0) hi = lo;
-        continue;
-      }
-      const double t = -inside / rate;
-      if (rate > 0.0) lo = std::max(lo, t);
-      else hi = std::min(hi, t);
+    for (std::uint32_t k = node.first; k < node.first + node.count; ++k) {
+      const Item& item = items_[order_[k]];
+      if (stamp[item.shaft] == query || !overlaps(item.box.bounds(), ray, inv, t0, t1)) continue;
+      stamp[item.shaft] = query;
+      clip(item.shaft, ray, t0, t1, medium, visit);
     }
-    if (lo < hi) visit(i, lo, hi);
   }
+}
+
+template <class Visit>
+void ShaftIndex::clip(std::uint32_t i, const Ray& ray, double t0, double t1, int medium, Visit&& visit) const {
+  if (shafts_[i].medium != medium) return;
+  const Prepared& p = prepared_[i];
+  double lo = t0, hi = t1;
+  for (std::uint32_t j = p.first_plane; j < p.first_plane + p.planes && lo < hi; ++j) {
+    const Plane& pl = planes_[j];
+    const double rate = glm::dot(pl.n, ray.dir), inside = glm::dot(pl.n, ray.origin) - pl.offset;
+    if (rate == 0.0) {
+      if (inside < 0.0) hi = lo;
+      continue;
+    }
+    const double t = -inside / rate;
+    if (rate > 0.0) lo = std::max(lo, t);
+    else hi = std::min(hi, t);
+  }
+  if (lo < hi) visit(i, lo, hi);
 }
 
 std::vector<ShaftIndex::Crossing> ShaftIndex::crossings(const Ray& ray, double t0, double t1, int medium) const {

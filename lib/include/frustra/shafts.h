@@ -115,6 +115,9 @@ class FRUSTRA_API ShaftIndex {
   };
   template <class Visit>
   void for_each_crossing(const Ray& ray, double t0, double t1, int medium, Visit&& visit) const;
+  // Visits shaft i's interval of [t0, t1] if the ray crosses it.
+  template <class Visit>
+  void clip(std::uint32_t i, const Ray& ray, double t0, double t1, int medium, Visit&& visit) const;
   Spectrum integrate(const Shaft& s, const Ray& ray, double lo, double hi, double unit) const;
 
   const Scene* scene_ = nullptr;
