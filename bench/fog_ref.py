@@ -6,7 +6,7 @@
 
 The scene (default data/scenes/fog_shaft.gltf: a hard-edged spot light, a
 plate casting a shadow shaft, a floor and a wall) is rendered twice: by
-frustra-render --fog (radiometric light units), and by Mitsuba 3's `volpath`
+frustra-render --fog, and by Mitsuba 3's `volpath`
 with max_depth 2, the light paths frustra follows with fog: light -> surface
 -> camera and light -> one scattering in the fog -> camera, both attenuated.
 The fog fills the box frustra's staging gives it (the triangles, the point and
@@ -75,7 +75,8 @@ def read_scene(path):
             if L["type"] != "spot":
                 raise SystemExit("fog_ref.py: only spot lights are set up")
             out["spots"].append({"position": m[:3, 3], "direction": m[:3, :3] @ [0, 0, -1],
-                                 "intensity": L["intensity"] * np.array(L.get("color", [1, 1, 1])),
+                                 # candela to W/sr at glTF's 683 lm/W, as frustra reads them
+                                 "intensity": L["intensity"] / 683.0 * np.array(L.get("color", [1, 1, 1])),
                                  "inner": L["spot"]["innerConeAngle"], "outer": L["spot"]["outerConeAngle"]})
         if "camera" in node:
             c = g["cameras"][node["camera"]]["perspective"]
@@ -176,8 +177,8 @@ def main():
     exr = os.path.join(args.out, "frustra.exr")
     t = time.time()
     subprocess.run([args.frustra, args.scene, "-o", exr, "-w", str(width), "--spp", str(args.frustra_spp),
-                    "--edge-spp", str(args.frustra_spp), "--fog", args.fog, "--light-units", "radiometric",
-                    "-t", str(args.threads), "-q"], check=True)
+                    "--edge-spp", str(args.frustra_spp), "--fog", args.fog, "-t", str(args.threads), "-q"],
+                   check=True)
     frustra_s = time.time() - t
     img = lsde_io.read_exr(exr).astype(np.float64)
 

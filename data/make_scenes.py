@@ -423,9 +423,11 @@ def showcase(path, objects, mats, lights, light_nodes, eye, target, yfov, extra=
     write(path, g)
 
 
-def prism_spectrum():
+def prism_spectrum(path="scenes/prism_spectrum.gltf", lamp=True, slit=0.012, view=None):
     # White sunlight through a slit onto a dispersive flint-like prism (ior 1.6,
-    # Abbe number 20) at minimum deviation: a spectrum on the wall.
+    # Abbe number 20) at minimum deviation: a spectrum on the wall. `lamp`: a
+    # dim lamp shows the room; `view`: the camera's (eye, target), default
+    # looking at the wall through the prism.
     s = 0.3
     h0, h1 = 0.35, 0.85
     A, B, C = (0.0, -s / math.sqrt(3)), (s / 2, s / (2 * math.sqrt(3))), (-s / 2, s / (2 * math.sqrt(3)))
@@ -446,7 +448,7 @@ def prism_spectrum():
     v = normalise((u[1] * d[2] - u[2] * d[1], u[2] * d[0] - u[0] * d[2], u[0] * d[1] - u[1] * d[0]))
     def at(x, y):
         return tuple(c0[k] + u[k] * x + v[k] * y for k in range(3))
-    W, H, sw, sh = 5.0, 3.0, 0.012, 0.16  # plate half-size, slit half-size
+    W, H, sw, sh = 5.0, 3.0, slit, 0.16  # plate half-size, slit half-size
     plate = quad(at(-W, -H), at(W, -H), at(W, -sh), at(-W, -sh)) + quad(at(-W, sh), at(W, sh), at(W, H), at(-W, H)) + \
         quad(at(-W, -sh), at(-sw, -sh), at(-sw, sh), at(-W, sh)) + quad(at(sw, -sh), at(W, -sh), at(W, sh), at(sw, sh))
     plate = [(a, c, b_) for a, b_, c in plate] + plate  # seen from both sides
@@ -468,12 +470,26 @@ def prism_spectrum():
               {"name": "lamp", "type": "point", "color": [1.0, 0.85, 0.7], "intensity": 1200.0}]
     light_nodes = [{"name": "sun", "rotation": direction_quaternion(d), "extensions": {"KHR_lights_punctual": {"light": 0}}},
                    {"name": "lamp", "translation": [0.3, 2.4, -0.6], "extensions": {"KHR_lights_punctual": {"light": 1}}}]
+    if not lamp:
+        lights, light_nodes = lights[:1], light_nodes[:1]
     target = tuple(exit_c[k] + 0.9 * e[k] for k in range(3))
-    eye = (target[0] - 1.0, 1.0, target[2] - 1.0)
-    showcase("scenes/prism_spectrum.gltf", objects, mats, lights, light_nodes, eye, (target[0], 0.4, target[2]), 0.75,
+    eye, look = (target[0] - 1.0, 1.0, target[2] - 1.0), (target[0], 0.4, target[2])
+    if view is not None:
+        eye, look = view(exit_c, e)
+    showcase(path, objects, mats, lights, light_nodes, eye, look, 0.75,
              extensions=["KHR_materials_transmission", "KHR_materials_ior", "KHR_materials_volume",
                          "KHR_materials_dispersion"])
     return d, e
+
+
+def prism_haze():
+    # The prism in haze (frustra-render --fog): no lamp, a wider slit, seen
+    # from beside the fan of light between the prism and the wall.
+    def beside(exit_c, e):
+        mid = tuple(exit_c[k] + 0.7 * e[k] for k in range(3))
+        side = normalise((e[2], 0.0, -e[0]))
+        return tuple(mid[k] + 1.9 * side[k] + (0.65 if k == 1 else 0.0) for k in range(3)), (mid[0], mid[1] - 0.1, mid[2])
+    prism_spectrum("scenes/prism_haze.gltf", lamp=False, slit=0.03, view=beside)
 
 
 def grid_uv(tris, scale, offset=(0.0, 0.0)):
@@ -571,7 +587,7 @@ def fog_shaft():
     objects = [("floor", floor, 0), ("back_wall", back, 0), ("plate", plate, 1)]
     mats = [diffuse("plaster", (0.6, 0.6, 0.6)), diffuse("plate", (0.3, 0.3, 0.3), double_sided=True)]
     spot_pos = (0.0, 2.7, 0.0)
-    lights = [{"name": "spot", "type": "spot", "color": [1.0, 1.0, 1.0], "intensity": 20.0,
+    lights = [{"name": "spot", "type": "spot", "color": [1.0, 1.0, 1.0], "intensity": 13660.0,  # 20 W/sr
                "spot": {"innerConeAngle": 0.499, "outerConeAngle": 0.5}}]
     light_nodes = [{"name": "spot", "translation": list(spot_pos), "rotation": direction_quaternion((0.0, -1.0, -0.15)),
                     "extensions": {"KHR_lights_punctual": {"light": 0}}}]
@@ -649,3 +665,4 @@ if __name__ == "__main__":
     debug_mirror_floor()
     mirror_corridor()
     fog_shaft()
+    prism_haze()
