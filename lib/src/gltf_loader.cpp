@@ -108,6 +108,10 @@ class Loader {
   std::vector<double> read_accessor(int index, const std::string& element, int& components,
                                     std::size_t& count, bool integral_only = false) const;
   void check_version();
+  // An extension's colour `key` of `value` (three numbers in [0, 1]; `fallback`
+  // when absent), `field` naming it in errors about `element`.
+  Spectrum unit_colour(const tinygltf::Value& value, const char* key, const std::string& element,
+                       const std::string& field, const Spectrum& fallback) const;
   void check_extensions();
   // Fails unless `accessor`'s components are of a type glTF allows for
   // `attribute` (its core types, and KHR_mesh_quantization's when the file
@@ -364,6 +368,20 @@ double number(const tinygltf::Value& v, const char* key, double fallback) {
   return x.IsNumber() ? x.GetNumberAsDouble() : fallback;
 }
 
+Spectrum Loader::unit_colour(const tinygltf::Value& value, const char* key, const std::string& element,
+                             const std::string& field, const Spectrum& fallback) const {
+  if (!value.Has(key)) return fallback;
+  const tinygltf::Value& c = value.Get(key);
+  if (!c.IsArray() || c.ArrayLen() != 3) fail(element, field + " must be an array of 3 numbers");
+  Spectrum out;
+  for (int k = 0; k < 3; ++k) {
+    const tinygltf::Value& x = c.Get(k);
+    out[k] = x.IsNumber() ? x.GetNumberAsDouble() : -1.0;
+    if (!(out[k] >= 0.0 && out[k] <= 1.0)) fail(element, field + " must be numbers in [0, 1]");
+  }
+  return out;
+}
+
 // glTF 2.x only: a file of another major version (or needing a later minor
 // one) would be misread, not rejected, by a 2.0 reader.
 void Loader::check_version() {
@@ -540,18 +558,8 @@ void Loader::load_materials() {
         volume = number(value, "thicknessFactor", 0.0) > 0.0;
         mat.attenuation_distance =
             number(value, "attenuationDistance", std::numeric_limits<double>::infinity());
-        if (value.Has("attenuationColor")) {
-          const tinygltf::Value& c = value.Get("attenuationColor");
-          if (!c.IsArray() || c.ArrayLen() != 3)
-            fail(element, "KHR_materials_volume.attenuationColor must be an array of 3 numbers");
-          for (int k = 0; k < 3; ++k) {
-            const tinygltf::Value& x = c.Get(k);
-            mat.attenuation_color[k] = x.IsNumber() ? x.GetNumberAsDouble() : -1.0;
-          }
-        }
-        for (int k = 0; k < 3; ++k)
-          if (!(mat.attenuation_color[k] >= 0.0 && mat.attenuation_color[k] <= 1.0))
-            fail(element, "KHR_materials_volume.attenuationColor must be numbers in [0, 1]");
+        mat.attenuation_color = unit_colour(value, "attenuationColor", element, "KHR_materials_volume.attenuationColor",
+                                            mat.attenuation_color);
         if (!(mat.attenuation_distance > 0.0))
           fail(element, "KHR_materials_volume.attenuationDistance must be a positive number");
       }
@@ -559,18 +567,8 @@ void Loader::load_materials() {
         // A draft (KhronosGroup/glTF#2453): its multiple-scattering albedo is
         // read as the single-scattering one, and light scatters once.
         scatter = true;
-        if (value.Has("multiscatterColor")) {
-          const tinygltf::Value& c = value.Get("multiscatterColor");
-          if (!c.IsArray() || c.ArrayLen() != 3)
-            fail(element, "KHR_materials_volume_scatter.multiscatterColor must be an array of 3 numbers");
-          for (int k = 0; k < 3; ++k) {
-            const tinygltf::Value& x = c.Get(k);
-            mat.scatter_albedo[k] = x.IsNumber() ? x.GetNumberAsDouble() : -1.0;
-          }
-        }
-        for (int k = 0; k < 3; ++k)
-          if (!(mat.scatter_albedo[k] >= 0.0 && mat.scatter_albedo[k] <= 1.0))
-            fail(element, "KHR_materials_volume_scatter.multiscatterColor must be numbers in [0, 1]");
+        mat.scatter_albedo = unit_colour(value, "multiscatterColor", element,
+                                         "KHR_materials_volume_scatter.multiscatterColor", mat.scatter_albedo);
         mat.scatter_anisotropy = number(value, "scatterAnisotropy", 0.0);
         if (!(std::abs(mat.scatter_anisotropy) < 1.0))
           fail(element, "KHR_materials_volume_scatter.scatterAnisotropy must be a number in (-1, 1)");
