@@ -102,6 +102,18 @@ def write_obj(path, V):
             f.write("f %d %d %d\n" % (i + 1, i + 2, i + 3))
 
 
+def beam_width(spot):
+    """Mitsuba's spot falls off linearly in the angle from its beam width to its
+    cutoff; frustra's is glTF's, t^2 for t linear in the cosine from the outer
+    cone to the inner one, over at least 1e-3 of the cosine (scene.cpp's
+    kMinConeCosineGap). A narrow ring of angular width w loses 2/3 w of its
+    light in frustra and w'/2 in Mitsuba: w' = 4/3 w gives both spots the same
+    flux (the profiles differ within the ring, a few mrad: sub-pixel here)."""
+    outer = spot["outer"]
+    gap = max(1e-3, math.cos(spot["inner"]) - math.cos(outer))
+    return outer - 4.0 / 3.0 * gap / math.sin(outer)
+
+
 def mitsuba_scene(scene, fog, width, height, out):
     mi, dr, _ = mitsuba_ref.init_mitsuba()
     sigma_s, sigma_a, g = fog
@@ -124,7 +136,7 @@ def mitsuba_scene(scene, fog, width, height, out):
     for k, s in enumerate(scene["spots"]):
         target = s["position"] + s["direction"]
         d["spot%d" % k] = {"type": "spot", "intensity": {"type": "rgb", "value": s["intensity"].tolist()},
-                           "cutoff_angle": math.degrees(s["outer"]), "beam_width": math.degrees(s["inner"]),
+                           "cutoff_angle": math.degrees(s["outer"]), "beam_width": math.degrees(beam_width(s)),
                            "to_world": mi.ScalarTransform4f().look_at(origin=s["position"].tolist(),
                                                                       target=target.tolist(), up=[0, 0, 1])}
     for k, m in enumerate(scene["meshes"]):
@@ -163,7 +175,8 @@ def main():
     ap.add_argument("--fog", default="0.15,0.05,0.3", help="SIGMA_S,SIGMA_A,G (1/m)")
     ap.add_argument("--width", type=int, default=240)
     ap.add_argument("--spp", type=int, default=8192, help="Mitsuba's samples per pixel")
-    ap.add_argument("--frustra-spp", type=int, default=64)
+    ap.add_argument("--frustra-spp", type=int, default=1024,
+                    help="frustra's samples per pixel, at edges too: its pixels' integral of the fog's light")
     ap.add_argument("--threads", type=int, default=0)
     ap.add_argument("--near", type=float, default=0.3,
                     help="pixels whose ray passes nearer than this to a light are left out (m)")
