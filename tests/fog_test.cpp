@@ -160,6 +160,29 @@ TEST(Fog, ReflectedBeamsScatterLikePrimaryOnes) {
   EXPECT_NEAR(got.x, want, 1e-9 * want);
 }
 
+// The same through a thin glass sheet: what it transmits, 1 - 2R/(1 + R) at
+// normal incidence, scatters below it, its path counted from the box's top.
+TEST(Fog, RefractedBeamsScatterLikePrimaryOnes) {
+  Scene s;
+  const int white = add_material(s, Spectrum(0.5));
+  add_quad(s, {-4, 0, -4}, {-4, 0, 4}, {4, 0, 4}, {4, 0, -4}, white);
+  const int sheet = add_material(s, Spectrum(1.0), MaterialKind::Glass);
+  s.materials[sheet].ior = 1.5;
+  add_quad(s, {-4, 1, -4}, {-4, 1, 4}, {4, 1, 4}, {4, 1, -4}, sheet);
+  const double e0 = 2.0, sigma_s = 0.3, sigma_a = 0.1, top = 2.5, y = 0.4;
+  add_directional_light(s, {0, -1, 0}, Spectrum(e0));
+  s.fog = Fog{fog_medium(sigma_s, sigma_a), {{-2, -1, -2}, {2, top, 2}}};
+  s.finalise();
+  const LightTransport t = trace(s);
+  EXPECT_LE(t.ledger.total().rel_imbalance(), 1e-12);
+  const ShaftIndex shafts(s, t.shafts, 1e-12);
+  const Ray ray{{-3, y, 0.3}, {1, 0, 0}};
+  const double k = sigma_s + sigma_a, r = 0.04, transmitted = 1 - 2 * r / (1 + r);
+  const double want = sigma_s * henyey_greenstein(0.0, 0.0) * e0 * transmitted * std::exp(-k * (top - y)) *
+                      (1 - std::exp(-k * 4.0)) / k;
+  EXPECT_NEAR(shafts.inscattered(ray, 0.0, 10.0, -1).x, want, 1e-9 * want);
+}
+
 // Every watt of a point light in fog is booked: what reaches the floor
 // (I cos / r^2 attenuated), what the fog takes (scattered and absorbed in the
 // ratio of its coefficients) and what leaves the fog's box.
