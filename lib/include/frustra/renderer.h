@@ -29,6 +29,8 @@ struct FRUSTRA_API RenderOptions {
   // What the camera sees directly of diffuse surfaces without texture is
   // integrated exactly over each pixel (direct_view.h); samples are taken only
   // where it sees mirrors, glass or textures. False: every pixel by samples.
+  // In fog (Scene::fog) every pixel is sampled: the transmittance to the eye
+  // varies over a pixel.
   bool exact_direct_view = true;
   // The camera sees diffuse surfaces in mirrors and through glass too
   // (light -> (mirror | glass)* -> diffuse -> (mirror | glass)* -> camera).
