@@ -71,10 +71,7 @@ struct CameraRay {
 class CameraPaths {
  public:
   CameraPaths(const Scene& scene, const FootprintIndex& footprints, const ShaftIndex& shafts, const Bands& bands)
-      : scene_(scene), footprints_(footprints), shafts_(shafts), bands_(bands) {
-    media_.push_back(scene.medium(-1));
-    for (int m = 0; m < int(scene.materials.size()); ++m) media_.push_back(scene.medium(m));
-  }
+      : scene_(scene), footprints_(footprints), shafts_(shafts), bands_(bands), media_(scene.media()) {}
 
   // `signature` gathers what the ray met: the surfaces it hit and the light it
   // found (FootprintIndex::irradiance). `first`, if given, gets the ray's

@@ -116,6 +116,12 @@ Medium Scene::medium(int medium) const {
   return fog ? fog->medium : Medium{};
 }
 
+std::vector<Medium> Scene::media() const {
+  std::vector<Medium> out;
+  for (int m = -1; m < int(materials.size()); ++m) out.push_back(medium(m));
+  return out;
+}
+
 const Bounds3* Scene::medium_box(int medium) const { return medium < 0 && fog ? &fog->box : nullptr; }
 
 Spectrum Scene::albedo(int tri, const Vec3& x) const {

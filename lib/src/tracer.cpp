@@ -275,10 +275,8 @@ using RayAt = std::function<std::optional<Vec3>(const Vec3&)>;
 class LightPass {
  public:
   LightPass(const Scene& scene, const TraceOptions& options, std::vector<double> light_flux)
-      : scene_(scene), options_(options), light_flux_(std::move(light_flux)) {
+      : scene_(scene), options_(options), media_(scene.media()), light_flux_(std::move(light_flux)) {
     for (double f : light_flux_) total_flux_ += f;
-    media_.push_back(scene.medium(-1));
-    for (int m = 0; m < int(scene.materials.size()); ++m) media_.push_back(scene.medium(m));
   }
 
   // The arenas the footprints lie in, handed over once the pass is done.

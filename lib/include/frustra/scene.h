@@ -172,6 +172,8 @@ struct FRUSTRA_API Scene {
   // fills (null: unbounded, a solid's interior entered through its surface).
   Medium medium(int medium) const;
   const Bounds3* medium_box(int medium) const;
+  // Every medium by its index + 1 (the air's first), for the passes' lookups.
+  std::vector<Medium> media() const;
   // The camera whose name or node name is `name`, or the first one; throws
   // SceneError when there is none.
   const Camera& camera(const std::string& name = {}) const;
