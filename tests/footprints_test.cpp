@@ -2,12 +2,15 @@
 // back through views (footprints.h), and the on-plane memo's release of what
 // a large split grew (on_plane_memo.h).
 #include "frustra/footprints.h"
+#include "frustra/scene.h"
 #include "footprint_arena.h"
 #include "on_plane_memo.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
+#include <functional>
 #include <random>
 #include <string>
 #include <vector>
@@ -19,7 +22,7 @@ namespace {
 struct Written {
   Footprint record;
   std::string beam;
-  ConvexPolygon section;
+  ConvexPolygon section, source;
   std::optional<PointPlane> medium;
   std::vector<ConvexPolygon> pieces;
 };
@@ -39,6 +42,9 @@ Written random_footprint(std::mt19937_64& rng, std::size_t pieces) {
   // Ids from empty to longer than a short string's inline buffer.
   for (std::size_t k = rng() % 40; k > 0; --k) w.beam += char('0' + rng() % 10);
   for (std::size_t k = 3 + rng() % 4; k > 0; --k) w.section.v.push_back(point());
+  if (rng() % 2)
+    for (std::size_t k = w.section.v.size(); k > 0; --k) w.source.v.push_back(point());
+  w.record.source_reversed = rng() % 2 == 0;
   if (rng() % 2) w.medium = PointPlane{Apex(point()), point(), point()};
   for (std::size_t p = 0; p < pieces; ++p) {
     ConvexPolygon poly;
@@ -65,6 +71,8 @@ void expect_same(const Written& w, const Footprint& f) {
     EXPECT_EQ(f.medium_entry->c, w.medium->c);
   }
   EXPECT_TRUE(std::equal(f.beam_section.v.begin(), f.beam_section.v.end(), w.section.v.begin(), w.section.v.end()));
+  EXPECT_TRUE(std::equal(f.source.v.begin(), f.source.v.end(), w.source.v.begin(), w.source.v.end()));
+  EXPECT_EQ(f.source_reversed, w.record.source_reversed);
   ASSERT_EQ(f.pieces.size(), w.pieces.size());
   std::size_t k = 0;
   for (const PolygonView p : f.pieces) {
@@ -87,7 +95,7 @@ TEST(Footprints, ArenaKeepsEveryFootprintAsWritten) {
     written.push_back(random_footprint(rng, i == 2500 ? 40000 : rng() % 12));
     const Written& w = written.back();
     FootprintArena& a = arenas[i % 2];
-    stored.push_back(&a.add(w.record, w.beam, w.section, w.medium ? &*w.medium : nullptr, w.pieces));
+    stored.push_back(&a.add(w.record, w.beam, w.section, w.source, w.medium ? &*w.medium : nullptr, w.pieces));
   }
   std::size_t used = 0, reserved = 0;
   for (const FootprintArena& a : arenas) {
@@ -105,7 +113,7 @@ TEST(Footprints, ArenaKeepsEveryFootprintAsWritten) {
   EXPECT_EQ(arenas[1].reserved_bytes(), 0u);
   written.push_back(random_footprint(rng, 3));
   const Written& w = written.back();
-  stored.push_back(&arenas[1].add(w.record, w.beam, w.section, w.medium ? &*w.medium : nullptr, w.pieces));
+  stored.push_back(&arenas[1].add(w.record, w.beam, w.section, w.source, w.medium ? &*w.medium : nullptr, w.pieces));
   EXPECT_GT(arenas[1].reserved_bytes(), 0u);
   arenas.push_back(std::move(moved));
 
@@ -139,7 +147,7 @@ TEST(Footprints, ArenaHoldsAFootprintBiggerThanItsNextBlock) {
       for (int i = 0; i <= small_first; ++i) {
         written.push_back(random_footprint(rng, i == small_first ? pieces : 2));
         const Written& w = written.back();
-        stored.push_back(&arena.add(w.record, w.beam, w.section, w.medium ? &*w.medium : nullptr, w.pieces));
+        stored.push_back(&arena.add(w.record, w.beam, w.section, w.source, w.medium ? &*w.medium : nullptr, w.pieces));
         ASSERT_LE(arena.used_bytes(), arena.reserved_bytes()) << pieces << " pieces after " << i << " small";
       }
       for (std::size_t i = 0; i < written.size(); ++i) {
@@ -152,6 +160,59 @@ TEST(Footprints, ArenaHoldsAFootprintBiggerThanItsNextBlock) {
 
 // The memo freed after a large split still answers correctly: nothing of the
 // old split is found, and new points are.
+// The irradiance of a footprint shown through its source (a curved beam's,
+// Footprint::source) integrated over triangle abc of its landing (midpoint
+// rule on 4^7 triangles).
+double integral_over(const Scene& scene, const Footprint& f, const Vec3& normal, const Vec3& a0, const Vec3& b0,
+                     const Vec3& c0) {
+  double sum = 0.0;
+  std::function<void(const Vec3&, const Vec3&, const Vec3&, int)> go = [&](const Vec3& a, const Vec3& b, const Vec3& c,
+                                                                           int depth) {
+    if (depth == 7) {
+      sum += 0.5 * glm::length(glm::cross(b - a, c - a)) * footprint_irradiance(scene, f, (a + b + c) / 3.0, normal).x;
+      return;
+    }
+    const Vec3 ab = 0.5 * (a + b), bc = 0.5 * (b + c), ca = 0.5 * (c + a);
+    go(a, ab, ca, depth + 1), go(ab, b, bc, depth + 1), go(ca, bc, c, depth + 1), go(ab, bc, ca, depth + 1);
+  };
+  go(a0, b0, c0, 0);
+  return sum;
+}
+
+// Over each triangle of its landing's fan from the first corner the light
+// has (each a map of its own), a footprint shown through its source carries
+// the beam's flux through that triangle of its section: I times the solid
+// angle the apex sees it under, or its area across parallel rays. Turned
+// over (stored reversed, as the true rays' landing is when they crossed a
+// focus), the fan is still the one the light pass cut: from the first corner
+// as the beam has it.
+TEST(Footprints, ShownThroughTheSourceTheyCarryItsFlux) {
+  const Scene scene;
+  // A quadrilateral section at z = 1 landing at z = -0.5 by two different
+  // affine maps on its fan triangles (0, 1, 2) and (0, 2, 3).
+  const std::vector<Vec3> source{{0.1, 0.1, 1.0}, {0.4, 0.0, 1.0}, {0.5, 0.3, 1.0}, {0.15, 0.45, 1.0}};
+  const std::vector<Vec3> landing{{0.3, 0.2, -0.5}, {1.1, 0.1, -0.5}, {1.0, 0.9, -0.5}, {0.2, 1.3, -0.5}};
+  const Vec3 normal(0.0, 0.0, 1.0);
+  for (const bool parallel : {false, true})
+    for (const bool reversed : {false, true}) {
+      Footprint f;
+      f.apex = parallel ? Apex::infinite(glm::normalize(Vec3(0.1, 0.2, -1.0))) : Apex(Vec3(0.2, -0.1, 1.8));
+      f.intensity = Spectrum(3.0);
+      f.density = 0.75;
+      std::vector<Vec3> s = source, l = landing;
+      if (reversed) std::reverse(s.begin(), s.end()), std::reverse(l.begin(), l.end());
+      f.source = {s};
+      f.beam_section = {l};
+      f.source_reversed = reversed;
+      for (std::size_t j = 1; j + 1 < source.size(); ++j) {
+        const double expected =
+            3.0 * 0.75 * beam_measure(ConvexPolygon{{source[0], source[j], source[j + 1]}}, f.apex);
+        EXPECT_NEAR(integral_over(scene, f, normal, landing[0], landing[j], landing[j + 1]), expected, 1e-5 * expected)
+            << (parallel ? "parallel" : "from a point") << (reversed ? ", turned over" : "") << ", fan triangle " << j;
+      }
+    }
+}
+
 TEST(Footprints, OnPlaneMemoTrimmedAfterALargeSplitStartsEmpty) {
   OnPlaneMemo memo;
   const Apex a(Vec3(0.0));

@@ -36,7 +36,7 @@ class FootprintArena {
   }
 
   // A copy of `record` whose views point at copies of the rest, here.
-  const Footprint& add(const Footprint& record, std::string_view beam, PolygonView section,
+  const Footprint& add(const Footprint& record, std::string_view beam, PolygonView section, PolygonView source,
                        const PointPlane* medium_entry, std::span<const ConvexPolygon> pieces);
 
   // Bytes taken from the allocator, and of those, bytes in use.

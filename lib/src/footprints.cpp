@@ -1,5 +1,7 @@
 #include "frustra/footprints.h"
 
+#include "ray_field.h"
+
 #include "footprint_arena.h"
 #include "surface_optics.h"
 
@@ -77,14 +79,14 @@ std::span<const std::uint32_t> FootprintIndex::TriangleIndex::items(int cu, int 
 }
 
 const Footprint& FootprintArena::add(const Footprint& record, std::string_view beam, PolygonView section,
-                                     const PointPlane* medium_entry, std::span<const ConvexPolygon> pieces) {
+                                     PolygonView source, const PointPlane* medium_entry, std::span<const ConvexPolygon> pieces) {
   static_assert(std::is_trivially_destructible_v<Footprint> && std::is_trivially_destructible_v<PointPlane>,
                 "an arena frees its blocks without running destructors");
   static_assert(alignof(Footprint) % alignof(PointPlane) == 0 && alignof(Footprint) % alignof(Vec3) == 0);
   // One stretch: the record, the medium entry, the vertices (the section's,
   // then the pieces'), the pieces' ends, the id. Each part's size keeps the
   // next one aligned; the whole is rounded up to keep the next record so.
-  std::size_t vertices = section.v.size();
+  std::size_t vertices = section.v.size() + source.v.size();
   for (const ConvexPolygon& p : pieces) vertices += p.v.size();
   const std::size_t medium_bytes = medium_entry ? sizeof(PointPlane) : 0;
   const std::size_t head = sizeof(Footprint) + medium_bytes + vertices * sizeof(Vec3);
@@ -102,7 +104,10 @@ const Footprint& FootprintArena::add(const Footprint& record, std::string_view b
   Vec3* v = reinterpret_cast<Vec3*>(cursor);
   std::uninitialized_copy(section.v.begin(), section.v.end(), v);
   f->beam_section = {std::span<const Vec3>(v, section.v.size())};
-  Vec3* piece_vertices = v + section.v.size();
+  v += section.v.size();
+  std::uninitialized_copy(source.v.begin(), source.v.end(), v);
+  f->source = {std::span<const Vec3>(v, source.v.size())};
+  Vec3* piece_vertices = v + source.v.size();
   std::uint32_t* ends = reinterpret_cast<std::uint32_t*>(at + head);
   std::uint32_t end = 0;
   for (std::size_t k = 0; k < pieces.size(); ++k) {
@@ -281,6 +286,44 @@ void FootprintIndex::pieces_near(int tri, bool front, const Bounds3& box, std::v
             out.end());
 }
 
+namespace {
+
+// The irradiance of a footprint with a source frame (Footprint::source) at x:
+// the point u of the beam's section that lands at x by the affine map of the
+// landing's fan triangle holding x, the beam's flux per unit area of its
+// section there (its intensity times the solid angle its apex sees per unit
+// area, weighted by the falloff), times the area ratio of the fan triangle's
+// section over its landing. Integrated over a piece it is the beam's flux
+// through the piece's preimage, exactly: what the ledger booked for it.
+Spectrum through_source(const Scene& scene, const Footprint& f, const Vec3& x, const Vec3& unit_normal,
+                        const Vec3* shading) {
+  // The fan the light pass cut the footprint along runs from the first
+  // corner as the beam has it (the last as stored, when turned over).
+  const std::optional<FanTriangle> t = fan_triangle(f.beam_section.v, x, f.source_reversed);
+  if (!t) return Spectrum(0.0);
+  const std::span<const Vec3> land = f.beam_section.v, src = f.source.v;
+  const Vec3 u = src[t->a] * t->wa + src[t->b] * t->wb + src[t->c] * t->wc;
+  const Vec3 m = glm::cross(src[t->b] - src[t->a], src[t->c] - src[t->a]);
+  const double area = glm::length(m);
+  const Vec3 ns = area > 0.0 ? m / area : Vec3(0.0);
+  const double ratio = area / glm::length(glm::cross(land[t->b] - land[t->a], land[t->c] - land[t->a]));
+  // The light's direction at x, for the cosine to a shading normal: the apex's.
+  const Vec3 travel = glm::normalize(f.apex.light_at(x, f.converging));
+  const double geometric = std::abs(glm::dot(unit_normal, travel));
+  const double shade = !shading ? 1.0
+                       : geometric > 0.0
+                           ? std::max(0.0, (f.front ? -1.0 : 1.0) * glm::dot(*shading, travel)) / geometric
+                           : 0.0;
+  if (f.apex.at_infinity) return f.intensity * (f.density * std::abs(glm::dot(ns, f.apex.p)) * ratio * shade);
+  const Vec3 d = u - f.apex.p;
+  const double r2 = glm::dot(d, d);
+  const double r = std::sqrt(r2);
+  const double fall = f.axis ? scene.lights[f.light].falloff(d / r, *f.axis) : 1.0;
+  return f.intensity * (f.density * fall * std::abs(glm::dot(ns, d)) / (r2 * r) * ratio * shade);
+}
+
+}  // namespace
+
 Spectrum footprint_irradiance(const Scene& scene, const Footprint& f, const Vec3& x, const Vec3& unit_normal,
                               const Vec3* shading) {
   const Spectrum medium =
@@ -291,6 +334,7 @@ Spectrum footprint_irradiance(const Scene& scene, const Footprint& f, const Vec3
           : Spectrum(1.0);
   // The cosine of the light's arrival to the shading normal, on the lit side.
   auto shaded = [&](const Vec3& travel) { return std::max(0.0, (f.front ? -1.0 : 1.0) * glm::dot(*shading, travel)); };
+  if (!f.source.v.empty()) return medium * through_source(scene, f, x, unit_normal, shading);
   if (f.apex.at_infinity)
     return f.intensity * medium * (f.density * (shading ? shaded(f.apex.p) : std::abs(glm::dot(unit_normal, f.apex.p))));
   const Vec3 d = x - f.apex.p;

@@ -40,26 +40,36 @@ Vec3 interpolate_ray(const ConvexPolygon& frame, std::span<const Vec3> dirs, con
 }
 
 Vec3 interpolate(const ConvexPolygon& frame, std::span<const Vec3> values, const Vec3& x) {
+  const std::optional<FanTriangle> t = fan_triangle(frame.v, x);
+  if (!t) return values[0];
+  return values[t->a] * t->wa + values[t->b] * t->wb + values[t->c] * t->wc;
+}
+
+std::optional<FanTriangle> fan_triangle(std::span<const Vec3> frame, const Vec3& x, bool reversed) {
   // The fan triangle whose smallest barycentric coordinate of x is largest:
   // the one that holds x, or for a point just outside (rounding) the nearest.
-  // The field is continuous across the fan's diagonals, so near one either
-  // choice gives the same ray to rounding: a construction, not a decision.
+  // A field interpolated over the fan is continuous across its diagonals, so
+  // near one either choice gives the same value to rounding: a construction,
+  // not a decision.
+  const std::size_t n = frame.size();
+  auto index = [&](std::size_t k) { return reversed ? n - 1 - k : k; };
   double best = -INFINITY;
-  Vec3 d = values[0];
-  for (std::size_t j = 1; j + 1 < frame.v.size(); ++j) {
-    const Vec3 &a = frame.v[0], &b = frame.v[j], &c = frame.v[j + 1];
-    const Vec3 n = glm::cross(b - a, c - a);
-    const double nn = glm::dot(n, n);
+  std::optional<FanTriangle> out;
+  for (std::size_t j = 1; j + 1 < n; ++j) {
+    const FanTriangle t{index(0), index(j), index(j + 1)};
+    const Vec3 &a = frame[t.a], &b = frame[t.b], &c = frame[t.c];
+    const Vec3 nl = glm::cross(b - a, c - a);
+    const double nn = glm::dot(nl, nl);
     if (!(nn > 0.0)) continue;
-    const double wb = glm::dot(glm::cross(x - a, c - a), n) / nn;
-    const double wc = glm::dot(glm::cross(b - a, x - a), n) / nn;
+    const double wb = glm::dot(glm::cross(x - a, c - a), nl) / nn;
+    const double wc = glm::dot(glm::cross(b - a, x - a), nl) / nn;
     const double wa = 1.0 - wb - wc;
     const double worst = std::min({wa, wb, wc});
     if (worst <= best) continue;
     best = worst;
-    d = values[0] * wa + values[j] * wb + values[j + 1] * wc;
+    out = FanTriangle{t.a, t.b, t.c, wa, wb, wc};
   }
-  return d;
+  return out;
 }
 
 }  // namespace frustra

@@ -195,6 +195,13 @@ struct Landing {
   // The fragment as split, when the recut changed it (see measure_parts).
   std::optional<ConvexPolygon> as_split;
   double density = 1.0;
+  // A curved beam's recut fragment shows its light through its section
+  // (Footprint::source): its density is then the beam's measure of what the
+  // fan triangles' affine maps take it back to there, over the apex's
+  // measure of it. `fan` is the fan triangle a carried piece lies in, 0 for
+  // a whole fragment (which may span several).
+  bool through_source = false;
+  int fan = 0;
 
   // The recut fragment's section as its footprint keeps it: positively
   // oriented from the beam's apex.
@@ -209,7 +216,7 @@ struct Landing {
 // fragment, and it is stored in an arena once the beam is done.
 struct FootprintDraft {
   Footprint record;  // its views are set when it is stored
-  ConvexPolygon section;
+  ConvexPolygon section, source;
   std::optional<PointPlane> medium_entry;
   std::vector<ConvexPolygon> pieces;
 };
@@ -614,7 +621,7 @@ class LightPass {
     FootprintArena& arena = arenas_.local();
     for (const FootprintDraft& d : sink.drafts)
       sink.out.footprints.push_back(
-          &arena.add(d.record, beam.id, d.section, d.medium_entry ? &*d.medium_entry : nullptr, d.pieces));
+          &arena.add(d.record, beam.id, d.section, d.source, d.medium_entry ? &*d.medium_entry : nullptr, d.pieces));
   }
 
   static void name_children(const Beam& beam, std::vector<Beam>& children) {
@@ -730,8 +737,54 @@ class LightPass {
     at.frame = std::move(truth);
     at.recut = true;
     at.crossed = crossed;
-    at.density = m_cone / m_true;
+    if (!beam.curved) {
+      at.density = m_cone / m_true;
+      return at;
+    }
+    // A curved beam's light spreads as its true rays take it, not as its
+    // fitted apex would: the flux it brings is what the maps take back to its
+    // section (fan_pieces), and its footprint shows it so.
+    at.through_source = true;
+    at.fan = carried ? fan : 0;
+    double back_measure = 0.0;
+    for (const auto& [piece, j] : fan_pieces(beam, at, frag.polygon)) {
+      ConvexPolygon back;
+      const Triangle map{{at.frame->v[0], at.frame->v[j], at.frame->v[j + 1]}};
+      for (const Vec3& x : piece.v) {
+        const Vec3 b = map.barycentric(x);
+        back.v.push_back(beam.corners[0] * b[0] + beam.corners[j] * b[1] + beam.corners[j + 1] * b[2]);
+      }
+      back_measure += measure(beam, back);
+    }
+    const double m_apex = measure(beam, frag.polygon);
+    at.density = m_apex > 0.0 ? back_measure / m_apex : 0.0;
     return at;
+  }
+
+  // A curved beam's recut fragment `poly` (see land) cut along the diagonals
+  // of the fan of its landing `at.frame` from its first vertex, each piece
+  // with its fan triangle j (vertices 0, j, j + 1): on each, the map back to
+  // the section is one affine map. A carried piece lies in one already.
+  static std::vector<std::pair<ConvexPolygon, int>> fan_pieces(const Beam& beam, const Landing& at,
+                                                              const ConvexPolygon& poly) {
+    const std::vector<Vec3>& f = at.frame->v;
+    if (at.fan > 0) return {{poly, at.fan}};
+    if (f.size() <= 3) return {{poly, 1}};
+    std::vector<std::pair<ConvexPolygon, int>> out;
+    ConvexPolygon rest = poly;
+    for (std::size_t j = 1; j + 1 < f.size() && !rest.empty(); ++j) {
+      ConvexPolygon piece, beyond;
+      // The landing winds as the corners do seen from the apex, unless the
+      // true rays crossed: the side of fan triangle j turns with it.
+      if (j + 2 < f.size())
+        split(rest, at.crossed ? PointPlane{beam.apex, f[0], f[j + 1]} : PointPlane{beam.apex, f[j + 1], f[0]}, &piece,
+              &beyond);
+      else piece = std::move(rest);
+      normalise_against(piece, beam.apex);
+      if (!piece.empty()) out.emplace_back(std::move(piece), int(j));
+      rest = std::move(beyond);
+    }
+    return out;
   }
 
   // Where the light of a fragment (its polygon `piece`, carrying `flux`) goes
@@ -790,9 +843,15 @@ class LightPass {
     // partition's scale, which hands on what the true rays took off the
     // split's fragments (see partition_scale). Pieces carried by different
     // maps (see land) differ in density.
-    const double density = hit.beam.rays.empty() ? 1.0 : hit.scale;
+    // A footprint shown through its section (see Landing) applies the
+    // partition's scale only: the maps give the rest.
+    const bool through_source = hit.at.through_source;
+    const double density = hit.beam.rays.empty() ? 1.0
+                           : !through_source     ? hit.scale
+                           : hit.at.density > 0.0 ? hit.scale / hit.at.density
+                                                  : 0.0;  // a sliver that carries nothing
     if (drafts.empty() || drafts.back().record.triangle != hit.triangle || drafts.back().record.front != hit.front ||
-        drafts.back().record.density != density) {
+        drafts.back().record.density != density || drafts.back().source.empty() == through_source) {
       const Beam& beam = hit.beam;
       FootprintDraft& d = drafts.emplace_back();
       Footprint& f = d.record;
@@ -805,13 +864,20 @@ class LightPass {
       f.axis = beam.axis;
       f.converging = beam.converging;
       d.section = hit.at.recut ? hit.at.section() : beam.base();
+      if (through_source) {
+        d.source = beam.base();
+        f.source_reversed = hit.at.crossed;
+        if (hit.at.crossed) std::reverse(d.source.v.begin(), d.source.v.end());
+      }
       if (attenuates(beam)) {
         d.medium_entry = beam.start;
         f.extinction = medium_of(beam).extinction();
         f.in_fog = beam.medium < 0;
       }
     }
-    drafts.back().pieces.push_back(std::move(piece));
+    if (!through_source) return drafts.back().pieces.push_back(std::move(piece));
+    // Each piece within one fan triangle, where the irradiance is smooth.
+    for (auto& [p, j] : fan_pieces(hit.beam, hit.at, piece)) drafts.back().pieces.push_back(std::move(p));
   }
 
   // A glass fragment, refracted with the ior of the beam's band; light not
