@@ -353,7 +353,15 @@ Spectrum FootprintIndex::irradiance(const Scene& scene, int tri, const Vec3& x, 
   std::optional<Vec3> shading;
   if (scene.triangles[tri].shading >= 0) shading = scene.shading_normal(tri, x);
   for_each_lighting(tri, x, front, [&](std::uint32_t i, const Footprint& f) {
-    if (signature) *signature += signatures_[i];
+    if (signature) {
+      *signature += signatures_[i];
+      // A footprint shown through its section jumps across its fan's
+      // diagonals (each triangle's map has its own area ratio): which
+      // triangle is part of which light this is.
+      if (!f.source.v.empty())
+        if (const std::optional<FanTriangle> t = fan_triangle(f.beam_section.v, x, f.source_reversed))
+          *signature += (std::uint64_t(t->b) + 1) * 0x9e3779b97f4a7c15ull;
+    }
     e += footprint_irradiance(scene, f, x, n, shading ? &*shading : nullptr);
   });
   return e;

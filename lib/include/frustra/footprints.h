@@ -131,7 +131,8 @@ class FRUSTRA_API FootprintIndex {
   // (the beam that owns that side, decided by an exact predicate); within one
   // beam, the pieces on a triangle are tested as closed sets and counted once.
   // `signature`, if given, gathers which light that is (apex, intensity and
-  // medium, so that the quarters of one beam are one light): points with equal
+  // medium, so that the quarters of one beam are one light; for a footprint
+  // shown through its section, the fan triangle too): points with equal
   // signatures lie in one smooth piece of the irradiance.
   Spectrum irradiance(const Scene& scene, int tri, const Vec3& x, bool front,
                       std::uint64_t* signature = nullptr) const;
