@@ -841,10 +841,9 @@ class LightPass {
     std::vector<FootprintDraft>& drafts = sink.drafts;
     // A beam with true rays shows the light it booked: their density, times the
     // partition's scale, which hands on what the true rays took off the
-    // split's fragments (see partition_scale). Pieces carried by different
-    // maps (see land) differ in density.
-    // A footprint shown through its section (see Landing) applies the
-    // partition's scale only: the maps give the rest.
+    // split's fragments (see partition_scale). A footprint shown through its
+    // section (a curved beam's, see Landing) takes the partition's scale only:
+    // the fan triangles' maps give the rest.
     const bool through_source = hit.at.through_source;
     const double density = hit.beam.rays.empty() ? 1.0
                            : !through_source     ? hit.scale
@@ -876,7 +875,9 @@ class LightPass {
       }
     }
     if (!through_source) return drafts.back().pieces.push_back(std::move(piece));
-    // Each piece within one fan triangle, where the irradiance is smooth.
+    // Each piece within one fan triangle, where the irradiance is smooth. Cut
+    // here, not kept from land: in a medium the piece is a part of the
+    // fragment (attenuated_pieces).
     for (auto& [p, j] : fan_pieces(hit.beam, hit.at, piece)) drafts.back().pieces.push_back(std::move(p));
   }
 
