@@ -5,6 +5,7 @@
 #include "exact_sum.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Exact_rational.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -324,6 +325,110 @@ TEST(Predicates, PlaneTestFindsTheHighestCornerOfABox) {
   EXPECT_EQ(floor.highest_side(below), Sign::Negative);
   EXPECT_EQ(floor.highest_side(touching), Sign::Zero);
   EXPECT_GT(zeros, 0);
+}
+
+// Exact references for the two predicates of converging cones: heights as
+// rational determinants, and the crossing point constructed in rationals.
+using Rational = CGAL::Exact_rational;
+struct RationalPoint {
+  Rational x, y, z;
+};
+RationalPoint rational(const Vec3& v) { return {v.x, v.y, v.z}; }
+Rational rational_height(const RationalPoint& a, const RationalPoint& b, const RationalPoint& c,
+                         const RationalPoint& x) {
+  const Rational ux = b.x - a.x, uy = b.y - a.y, uz = b.z - a.z, vx = c.x - a.x, vy = c.y - a.y, vz = c.z - a.z;
+  const Rational wx = x.x - a.x, wy = x.y - a.y, wz = x.z - a.z;
+  return wx * (uy * vz - uz * vy) + wy * (uz * vx - ux * vz) + wz * (ux * vy - uy * vx);
+}
+Sign sign_of_rational(const Rational& r) { return r > 0 ? Sign::Positive : r < 0 ? Sign::Negative : Sign::Zero; }
+
+Sign reference_crossing(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, const Vec3& e, const Vec3& f,
+                        const Vec3& p, const Vec3& q) {
+  const RationalPoint rp = rational(p), rq = rational(q), rd = rational(d), re = rational(e), rf = rational(f);
+  const Rational gp = rational_height(rd, re, rf, rp), gq = rational_height(rd, re, rf, rq);
+  if (gp == gq) return Sign::Zero;
+  const Rational t = gp / (gp - gq);
+  const RationalPoint x{rp.x + t * (rq.x - rp.x), rp.y + t * (rq.y - rp.y), rp.z + t * (rq.z - rp.z)};
+  return sign_of_rational(rational_height(rational(a), rational(b), rational(c), x));
+}
+
+// compare_heights and orient3d_at_crossing against exact rationals: random
+// points, points within rounding of a tie (the filter cannot decide: the
+// exact stage does), and exact ties on a grid.
+TEST(Predicates, HeightsAndCrossingsAreExact) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  auto point = [&] { return Vec3(u(rng), u(rng), u(rng)); };
+  auto grid = [&] { return glm::round(point() * 8.0); };
+  const std::uint64_t failures_before = predicate_stats().filter_failures;
+  int zeros = 0;
+  for (int k = 0; k < 6000; ++k) {
+    const int kind = k % 3;
+    Vec3 a = point(), b = point(), c = point(), p = point(), q = point();
+    if (kind == 1) q = p + (b - a) * u(rng) + (c - a) * u(rng);  // level with p, but for rounding
+    if (kind == 2) {
+      a = grid(), b = grid(), c = grid(), p = grid();
+      q = p + (b - a) * 2.0 - (c - a);  // exactly level
+    }
+    const Sign expected = sign_of_rational(
+        rational_height(rational(a), rational(b), rational(c), rational(q)) -
+        rational_height(rational(a), rational(b), rational(c), rational(p)));
+    ASSERT_EQ(compare_heights(a, b, c, p, q), expected) << k;
+    zeros += expected == Sign::Zero;
+  }
+  EXPECT_GE(zeros, 2000);
+  int crossing_zeros = 0;
+  for (int k = 0; k < 6000; ++k) {
+    const int kind = k % 3;
+    Vec3 a = point(), b = point(), c = point(), d = point(), e = point(), f = point(), p = point(), q = point();
+    if (kind == 1) {
+      // The line through p and q crosses the plane (d, e, f) about at x0, a
+      // point within rounding of the plane (a, b, c).
+      const Vec3 x0 = a + (b - a) * u(rng) + (c - a) * u(rng), dir = point();
+      p = x0 + dir * (0.5 + u(rng) * 0.25);
+      q = x0 - dir * (0.5 + u(rng) * 0.25);
+      d = x0, e = x0 + point(), f = x0 + point();
+    }
+    if (kind == 2) {
+      // On a grid: the plane x = 1 crossed by a line symmetric about z = 0 meets
+      // z = 0 there exactly, or misses it by a grid step.
+      a = {0, 0, 0}, b = {1, 0, 0}, c = {0, 1, 0};
+      d = {1, 0, 0}, e = {1, 1, 0}, f = {1, 0, 1};
+      const double off = double(k % 2);
+      p = Vec3(1.0 - 3.0, u(rng) * 4.0, -3.0);
+      q = Vec3(1.0 + 3.0, std::round(u(rng) * 4.0), 3.0 + off);
+    }
+    const Sign expected = reference_crossing(a, b, c, d, e, f, p, q);
+    ASSERT_EQ(orient3d_at_crossing(a, b, c, d, e, f, p, q), expected) << k;
+    crossing_zeros += expected == Sign::Zero;
+  }
+  EXPECT_GE(crossing_zeros, 900);
+  EXPECT_GE(predicate_stats().filter_failures - failures_before, 3000u);
+}
+
+// crossing_offset_bound against the exact crossing: q rounded onto the plane
+// (as a split's corners are), from a near p and from a far one; the bound
+// holds, and is small (a few rounding steps), and infinite only for a line
+// in the plane.
+TEST(Predicates, CrossingOffsetBoundHolds) {
+  std::mt19937_64 rng(12);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  auto point = [&] { return Vec3(u(rng), u(rng), u(rng)); };
+  double largest = 0.0;
+  for (int k = 0; k < 4000; ++k) {
+    const Vec3 a = point(), b = point(), c = point();
+    const Vec3 q = a + (b - a) * u(rng) + (c - a) * u(rng);  // on the plane, but for rounding
+    const Vec3 p = q + point() * (k % 2 ? 1.0 : 1e4);
+    const double bound = crossing_offset_bound(a, b, c, p, q);
+    const RationalPoint ra = rational(a), rb = rational(b), rc = rational(c), rp = rational(p), rq = rational(q);
+    const Rational gp = rational_height(ra, rb, rc, rp), gq = rational_height(ra, rb, rc, rq);
+    if (gp == gq) continue;
+    const Rational off = gq / (gp - gq);  // t - 1
+    ASSERT_LE(CGAL::abs(off), Rational(bound)) << k;
+    largest = std::max(largest, bound);
+  }
+  EXPECT_LT(largest, 1e-9);
+  EXPECT_TRUE(std::isinf(crossing_offset_bound({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 0}, {1, 1, 0})));
 }
 
 TEST(Predicates, Collinear) {

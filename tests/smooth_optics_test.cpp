@@ -201,6 +201,55 @@ TEST(SmoothOptics, LightPastTheRodsFocalLineSpreadsAsFromALine) {
   EXPECT_LT(worst, 1e-2);
 }
 
+// The rod's light leaves it converging to its focal line and meets nothing
+// before it (the screen lies beyond; inside, some internal reflections focus
+// before the far wall): such a beam is not split; all of it goes on past the
+// focus, and the pass counts as split only the beams that were. The screen is
+// no candidate of light converging to a focus before it: in the air, the
+// converging beams that are split are the ones that meet it.
+TEST(SmoothOptics, BeamsThatMeetNothingBeforeTheirFocusAreNotSplit) {
+  Scene s;
+  add_glass_rod(s);
+  const int screen = add_material(s, Spectrum(0.8));
+  testing::add_quad(s, {-3, -4.5, -3}, {-3, -4.5, 3}, {3, -4.5, 3}, {3, -4.5, -3}, screen);
+  add_directional_light(s, {0, -1, 0}, Spectrum(1.0));
+  s.finalise();
+  std::mutex lock;
+  std::uint64_t seen = 0, passed = 0, passed_outside = 0, converging_exits = 0, childless = 0, split_unmet = 0;
+  TraceOptions o;
+  o.on_split = [&](const SplitEvent& e) {
+    const std::lock_guard<std::mutex> hold(lock);
+    ++seen;
+    if (!e.beam.converging) return;
+    const bool outside = e.beam.medium == -1;
+    converging_exits += outside;
+    if (!e.candidates.empty()) {
+      split_unmet += outside && e.split.fragments.empty();
+      return;
+    }
+    ++passed;
+    passed_outside += outside;
+    EXPECT_TRUE(e.split.fragments.empty());
+    ASSERT_EQ(e.split.escaped.size(), 1u);
+    // (None where the image of a sliver in the focus is degenerate: culled.)
+    ASSERT_LE(e.children.size(), 1u);
+    for (const Beam& c : e.children) EXPECT_EQ(c.kind, BeamKind::PastFocus);
+    childless += e.children.empty();
+  };
+  const LightTransport t = trace_lights(s, o);
+  EXPECT_LT(t.ledger.total().rel_imbalance(), 1e-12);
+  EXPECT_GT(passed, 0u);
+  // In the air, a converging beam is split only when it meets the screen
+  // before its focus (the nearly parallel ones, whose foci lie far off).
+  std::printf("converging beams in the air %llu, passing their focus unsplit %llu (and %llu inside; %llu culled)\n",
+              (unsigned long long)converging_exits, (unsigned long long)passed_outside,
+              (unsigned long long)(passed - passed_outside), (unsigned long long)childless);
+  EXPECT_GT(passed_outside, converging_exits / 2);
+  EXPECT_EQ(split_unmet, 0u);
+  EXPECT_EQ(t.stats.beams, seen - passed);
+  EXPECT_GE(t.stats.past_focus, passed);
+}
+
 // A smooth paraboloid mirror y = r^2 / (4 f) over the square |x|, |z| <= 1
 // (reflectance 0.9, its front up), as an n x n grid of triangle pairs whose
 // vertex normals are the paraboloid's.

@@ -210,6 +210,97 @@ TEST(Splitter, CandidatesHoldEveryVisibleTriangle) {
   EXPECT_GT(culled, 1000u);
 }
 
+// The same for converging beams (light focused towards the apex), whose
+// candidates leave out what lies beyond the focus: a section at y = 1 focused
+// to an apex among the triangles, so that some lie before the focus and some
+// beyond, with tall triangles reaching behind the near plane, and corners
+// rounded a step in front of it or behind (as a split's corners are).
+TEST(Splitter, ConvergingCandidatesHoldEveryVisibleTriangle) {
+  std::mt19937_64 rng(78);
+  std::uniform_real_distribution<double> d(-1, 1);
+  std::size_t culled = 0, fragments = 0;
+  for (int trial = 0; trial < 600; ++trial) {
+    const bool grid = trial % 2 == 1;
+    auto coord = [&] { return grid ? std::round(d(rng) * 4) / 4 : d(rng); };
+    Beam beam;
+    beam.converging = true;
+    beam.apex = Apex(Vec3(coord() * 0.5, 0.35 * coord() - 0.05, coord() * 0.5));
+    for (;;) {
+      beam.corners.clear();
+      for (int i = 0; i < 3; ++i) beam.corners.push_back(Vec3(coord(), 1.0, coord()));
+      const Sign s = orient3d(beam.apex, beam.corners[0], beam.corners[1], beam.corners[2]);
+      if (s == Sign::Zero || min_angle(beam.corners) < 15.0 * kPi / 180.0) continue;
+      if (s == Sign::Negative) std::swap(beam.corners[1], beam.corners[2]);
+      break;
+    }
+    PointPlane near{Apex(Vec3(0, 1, 0)), Vec3(1, 1, 0), Vec3(0, 1, 1)};
+    if (near.side(beam.apex) != Sign::Positive) near = near.flipped();
+    beam.near = near;
+    if (trial % 3 != 0)
+      for (Vec3& c : beam.corners) c.y = std::nextafter(1.0, (trial + int(&c - beam.corners.data())) % 2 ? 2.0 : 0.0);
+    std::vector<Triangle> tris = random_triangles(rng, grid);
+    for (int i = 0; i < 3; ++i) {
+      // Tall ones, from below the apex to behind the near plane.
+      const Vec3 foot(coord() * 1.5, -0.5, coord() * 1.5);
+      tris.push_back({{foot, foot + Vec3(coord(), 2.0, coord()), foot + Vec3(coord(), 0.25 * coord(), coord())}});
+    }
+    // One through the apex, and a floor far below the focus.
+    tris.push_back({{beam.apex.p, beam.apex.p + Vec3(1, -0.5, 0), beam.apex.p + Vec3(0, -0.5, 1)}});
+    tris.push_back({{Vec3(-9, -3, -9), Vec3(-9, -3, 9), Vec3(9, -3, 0)}});
+    Bvh bvh;
+    bvh.build(tris);
+    std::vector<int> candidates;
+    beam_candidates(tris, bvh, beam, candidates);
+    culled += tris.size() - candidates.size();
+    const SplitResult all = split_beam_exact(tris, all_indices(tris.size()), beam);
+    for (const Fragment& f : all.fragments)
+      ASSERT_TRUE(std::binary_search(candidates.begin(), candidates.end(), f.triangle))
+          << "trial " << trial << ": triangle " << f.triangle << " is seen but was culled";
+    fragments += all.fragments.size();
+    const SplitResult some = split_beam_exact(tris, candidates, beam);
+    ASSERT_EQ(some.fragments.size(), all.fragments.size()) << "trial " << trial;
+    for (std::size_t i = 0; i < some.fragments.size(); ++i) {
+      ASSERT_EQ(some.fragments[i].triangle, all.fragments[i].triangle) << "trial " << trial;
+      ASSERT_EQ(some.fragments[i].polygon.v, all.fragments[i].polygon.v) << "trial " << trial;
+    }
+    // The floor lies wholly beyond the focus.
+    EXPECT_FALSE(std::binary_search(candidates.begin(), candidates.end(), int(tris.size()) - 1)) << "trial " << trial;
+  }
+  EXPECT_GT(fragments, 1000u);
+  EXPECT_GT(culled, 3000u);
+}
+
+// A converging beam's corners lie a rounding step off its near plane; where
+// one lies in front of it, its edge ray meets the plane beyond it. A triangle
+// whose plane passes between the two (half a step off the corner, and behind
+// the other corners and the apex) meets the beam in a sliver there: it is a
+// candidate, though every corner lies on the apex's side of it.
+TEST(Splitter, ConvergingCandidatesKeepWhatLiesWithinRoundingOfACorner) {
+  const double below = std::nextafter(1.0, 0.0);  // 1 - 2^-53: in front of y = 1
+  Beam beam;
+  beam.converging = true;
+  beam.apex = Apex(Vec3(0.25, 0.0, 0.25));
+  beam.corners = {{-0.5, below, 0.0}, {0.75, below, -0.5}, {0.75, below, 0.5}};
+  if (orient3d(beam.apex, beam.corners[0], beam.corners[1], beam.corners[2]) != Sign::Positive)
+    std::swap(beam.corners[1], beam.corners[2]);
+  PointPlane near{Apex(Vec3(0, 1, 0)), Vec3(1, 1, 0), Vec3(0, 1, 1)};
+  if (near.side(beam.apex) != Sign::Positive) near = near.flipped();
+  beam.near = near;
+  // Its plane y = ya + (x + 1.5) (1.25 - ya) / 2 is at 1 - 2^-54 over the
+  // first corner: above it, below where its edge ray meets y = 1.
+  const double ya = 0.75 - 0x1p-53;
+  const std::vector<Triangle> tris{{{Vec3(-1.5, ya, -1), Vec3(-1.5, ya, 3), Vec3(0.5, 1.25, -1)}}};
+  for (const Vec3& c : beam.corners) ASSERT_EQ(orient3d(tris[0].v[0], tris[0].v[1], tris[0].v[2], c),
+                                               orient3d(tris[0].v[0], tris[0].v[1], tris[0].v[2], beam.apex.p));
+  const SplitResult all = split_beam_exact(tris, all_indices(1), beam);
+  ASSERT_EQ(all.fragments.size(), 1u) << "the sliver is seen";
+  Bvh bvh;
+  bvh.build(tris);
+  std::vector<int> candidates;
+  beam_candidates(tris, bvh, beam, candidates);
+  EXPECT_EQ(candidates, std::vector<int>{0});
+}
+
 // A square occluder above a floor lit by a point light: the shadow is the
 // occluder's projection and the flux on the floor is the analytic one.
 TEST(Splitter, ExactShadowOfASquare) {

@@ -244,7 +244,7 @@ RayHit Bvh::intersect(std::span<const Triangle> triangles, const Ray& ray, doubl
 }
 
 void Bvh::query_cone(std::span<const Triangle> triangles, const Apex& apex, const ConvexPolygon& section,
-                     const PointPlane* near, std::vector<int>& out) const {
+                     const PointPlane* near, bool converging, std::vector<int>& out) const {
   out.clear();
   if (nodes_.empty() || section.v.size() < 3) return;
   // Along each axis, the cone stays on one side of the apex when every edge ray
@@ -267,9 +267,34 @@ void Bvh::query_cone(std::span<const Triangle> triangles, const Apex& apex, cons
   for (std::size_t i = 0; i < n; ++i) sides.emplace_back(apex, section.v[i], section.v[(i + 1) % n]);
   const std::optional<PlaneTest> near_test =
       near ? std::optional<PlaneTest>(std::in_place, near->a, near->b, near->c) : std::nullopt;
+  // A converging cone (its apex finite, in front of the near plane) ends at
+  // its apex: it lies in the box of its apex and of the points where its edge
+  // rays meet the near plane, each within a certified step of its corner.
+  converging = converging && near && !near->a.at_infinity && !apex.at_infinity;
+  Bounds3 reach;
+  if (converging) {
+    reach.extend(o);
+    for (const Vec3& c : section.v) {
+      const double offset = crossing_offset_bound(near->a.p, near->b, near->c, o, c);
+      for (int k = 0; k < 3; ++k) {
+        // The step, and the rounding of the box's sides, with room to spare.
+        const double step = offset * std::abs(c[k] - o[k]) * (1.0 + 0x1p-48) + std::abs(c[k]) * 0x1p-50 + 0x1p-1000;
+        reach.lo[k] = std::min(reach.lo[k], c[k] - step);
+        reach.hi[k] = std::max(reach.hi[k], c[k] + step);
+      }
+    }
+  }
+  auto beyond_reach = [&](const Vec3& lo, const Vec3& hi) {
+    if (!converging) return false;
+    for (int k = 0; k < 3; ++k)
+      if (hi[k] < reach.lo[k] || lo[k] > reach.hi[k]) return true;
+    return false;
+  };
   // The same tests on a triangle's own vertices: a box of a few triangles is a
   // loose fit for a narrow cone.
   auto triangle_outside = [&](const Triangle& t) {
+    if (beyond_reach(glm::min(t.v[0], glm::min(t.v[1], t.v[2])), glm::max(t.v[0], glm::max(t.v[1], t.v[2]))))
+      return true;
     if (near_test && near_test->side(t.v[0]) != Sign::Positive && near_test->side(t.v[1]) != Sign::Positive &&
         near_test->side(t.v[2]) != Sign::Positive)
       return true;
@@ -294,6 +319,25 @@ void Bvh::query_cone(std::span<const Triangle> triangles, const Apex& apex, cons
       for (std::size_t i = 0; i < n && beside; ++i) beside = orient3d(edge, apex, p, q, section.v[i]) == -inside;
       if (beside) return true;
     }
+    // Last, for a converging cone, its end: it is the hull of its apex and of
+    // the points where its edge rays meet the near plane (its corners, but
+    // for rounding), which the triangle's plane may have all on one side (a
+    // floor below a focus, lit only past it). A ray's meeting point is on the
+    // apex's side when its corner is and the ray leaves the apex away from
+    // the plane (or along it); else where it lies decides. A corner on the
+    // other side keeps the triangle at once: the point may be within rounding
+    // of it, and keeping is safe.
+    if (converging) {
+      const Sign apex_side = orient3d(t.v[0], t.v[1], t.v[2], o);
+      bool apart = apex_side != Sign::Zero;
+      for (std::size_t i = 0; i < n && apart; ++i) {
+        const Vec3& c = section.v[i];
+        if (orient3d(t.v[0], t.v[1], t.v[2], c) != apex_side) apart = false;
+        else if (const Sign away = compare_heights(t.v[0], t.v[1], t.v[2], o, c); away != apex_side && away != Sign::Zero)
+          apart = orient3d_at_crossing(t.v[0], t.v[1], t.v[2], near->a.p, near->b, near->c, o, c) == apex_side;
+      }
+      return apart;
+    }
     return false;
   };
   std::vector<std::uint32_t> stack{0};
@@ -301,7 +345,7 @@ void Bvh::query_cone(std::span<const Triangle> triangles, const Apex& apex, cons
     const std::uint32_t index = stack.back();
     stack.pop_back();
     const Node& node = nodes_[index];
-    bool outside = false;
+    bool outside = beyond_reach(node.box.lo, node.box.hi);
     for (int k = 0; k < 3 && !outside; ++k)
       outside = (never_below[k] && node.box.hi[k] < o[k]) || (never_above[k] && node.box.lo[k] > o[k]);
     if (near_test && !outside) outside = near_test->highest_side(node.box) != Sign::Positive;

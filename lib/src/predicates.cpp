@@ -25,6 +25,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <limits>
 #include <optional>
 
 namespace frustra {
@@ -288,6 +289,99 @@ Sign orient3d(const Apex& a, const Vec3& b, const Vec3& c, const Vec3& d) {
     return sign_of(det);
   }
   return orient3d_at_infinity_beyond_filter(st, a.p, b, c, d);
+}
+
+namespace {
+
+// det(b - a, c - a, q - p) exactly; cold, as above.
+[[gnu::noinline, gnu::cold]] Sign compare_heights_beyond_filter(ThreadState& st, const Vec3& a, const Vec3& b,
+                                                                const Vec3& c, const Vec3& p, const Vec3& q) {
+  ++st.stats.filter_failures;
+  using NT = CGAL::Mpzf;
+  const NT ux = NT(b.x) - NT(a.x), uy = NT(b.y) - NT(a.y), uz = NT(b.z) - NT(a.z);
+  const NT vx = NT(c.x) - NT(a.x), vy = NT(c.y) - NT(a.y), vz = NT(c.z) - NT(a.z);
+  const NT wx = NT(q.x) - NT(p.x), wy = NT(q.y) - NT(p.y), wz = NT(q.z) - NT(p.z);
+  return counted(st, from_cgal(CGAL::sign(wx * (uy * vz - uz * vy) + wy * (uz * vx - ux * vz) +
+                                          wz * (ux * vy - uy * vx))));
+}
+
+}  // namespace
+
+Sign compare_heights(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& p, const Vec3& q) {
+  ThreadState& st = state;
+  ++st.stats.calls;
+  // det(q - p, b - a, c - a), the same by an even permutation of the rows:
+  // three rounded differences, as orient3d's, so its bound certifies it.
+  const Expansion e = orientation_expansion_at_infinity(q - p, a, b, c);
+  const double det = e.det();
+  if (st.kernel == Kernel::Double) return naive_sign(st, det);
+  if (certified(det, e.permanent())) return sign_of(det);
+  return compare_heights_beyond_filter(st, a, b, c, p, q);
+}
+
+namespace {
+
+// det(b - a, c - a, x - a) in the number type NT, from the doubles given.
+template <class NT>
+NT height(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& x) {
+  const NT ux = NT(b.x) - NT(a.x), uy = NT(b.y) - NT(a.y), uz = NT(b.z) - NT(a.z);
+  const NT vx = NT(c.x) - NT(a.x), vy = NT(c.y) - NT(a.y), vz = NT(c.z) - NT(a.z);
+  const NT wx = NT(x.x) - NT(a.x), wy = NT(x.y) - NT(a.y), wz = NT(x.z) - NT(a.z);
+  return wx * (uy * vz - uz * vy) + wy * (uz * vx - ux * vz) + wz * (ux * vy - uy * vx);
+}
+
+// With heights H of the plane (a, b, c) and G of (d, e, f), the crossing is
+// x = p + (q - p) G(p) / (G(p) - G(q)), so H(x) = (G(p) H(q) - G(q) H(p)) /
+// (G(p) - G(q)): the sign of the numerator times the denominator's.
+Sign sign_at_crossing_exact(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, const Vec3& e,
+                            const Vec3& f, const Vec3& p, const Vec3& q) {
+  using NT = CGAL::Mpzf;
+  const NT hp = height<NT>(a, b, c, p), hq = height<NT>(a, b, c, q);
+  const NT gp = height<NT>(d, e, f, p), gq = height<NT>(d, e, f, q);
+  return from_cgal(CGAL::sign(gp * hq - gq * hp) * CGAL::sign(gp - gq));
+}
+
+// A height in doubles, with a bound on its error: orient3d's rows, so
+// Shewchuk's bound on the permanent (doubled: it bounds the error itself here,
+// not a certified sign), and as much again as underflow may lose.
+struct BoundedHeight {
+  double value, error;
+};
+BoundedHeight bounded_height(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& x) {
+  const Expansion e = orientation_expansion(a, b, c, x);
+  return {-e.det(), 2.0 * kO3dBound * e.permanent() + kUnderflowGuard};
+}
+
+}  // namespace
+
+Sign orient3d_at_crossing(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, const Vec3& e, const Vec3& f,
+                          const Vec3& p, const Vec3& q) {
+  ThreadState& st = state;
+  ++st.stats.calls;
+  const BoundedHeight hp = bounded_height(a, b, c, p), hq = bounded_height(a, b, c, q);
+  const BoundedHeight gp = bounded_height(d, e, f, p), gq = bounded_height(d, e, f, q);
+  const double num = gp.value * hq.value - gq.value * hp.value, den = gp.value - gq.value;
+  if (st.kernel == Kernel::Double) return naive_sign(st, num * den);
+  // Each product's error from its factors' and from rounding (three roundings
+  // to the numerator, two to the denominator), with a margin for the bounds'
+  // own rounding.
+  const double num_error =
+      (std::abs(gp.value) * hq.error + (std::abs(hq.value) + hq.error) * gp.error + std::abs(gq.value) * hp.error +
+       (std::abs(hp.value) + hp.error) * gq.error + 3.0 * kEps * (std::abs(gp.value * hq.value) + std::abs(gq.value * hp.value))) *
+      (1.0 + 16.0 * kEps) + kUnderflowGuard;
+  const double den_error = (gp.error + gq.error + 2.0 * kEps * (std::abs(gp.value) + std::abs(gq.value))) * (1.0 + 16.0 * kEps);
+  if (std::isfinite(num_error) && std::isfinite(den_error) && std::abs(num) > num_error && std::abs(den) > den_error)
+    return sign_of(num) == sign_of(den) ? Sign::Positive : Sign::Negative;
+  ++st.stats.filter_failures;
+  return counted(st, sign_at_crossing_exact(a, b, c, d, e, f, p, q));
+}
+
+double crossing_offset_bound(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& p, const Vec3& q) {
+  // t - 1 = G(q) / (G(p) - G(q)) for the plane's height G.
+  const BoundedHeight gp = bounded_height(a, b, c, p), gq = bounded_height(a, b, c, q);
+  const double apart = std::abs(gp.value - gq.value) * (1.0 - 2.0 * kEps) - gp.error - gq.error;
+  const double bound = (std::abs(gq.value) + gq.error) / apart * (1.0 + 4.0 * kEps);
+  return apart > 0.0 && std::isfinite(bound) ? bound : std::numeric_limits<double>::infinity();
 }
 
 PreparedOrientation prepare_orientation(const Apex& a, const Vec3& b, const Vec3& c) {

@@ -18,7 +18,7 @@ namespace frustra {
 
 void beam_candidates(std::span<const Triangle> triangles, const Bvh& bvh, const Beam& beam,
                      std::vector<int>& out) {
-  bvh.query_cone(triangles, beam.apex, beam.base(), beam.near ? &*beam.near : nullptr, out);
+  bvh.query_cone(triangles, beam.apex, beam.base(), beam.near ? &*beam.near : nullptr, beam.converging, out);
 }
 
 SplitResult split_beam(std::span<const Triangle> triangles, std::span<const int> candidates,

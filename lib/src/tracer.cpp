@@ -320,21 +320,27 @@ class LightPass {
     }
     SplitSink sink{out};
     const PredicateStats before = predicate_stats();
-    SplitResult split = split_beam(scene_.triangles, candidates, beam);
+    // A converging beam that meets nothing on the way to its focus (it has no
+    // candidate, exactly: see Bvh::query_cone) is not split: all of it
+    // reaches the focus, and its light goes on past it.
+    const bool passes = beam.converging && candidates.empty();
+    SplitResult split;
+    if (passes) normalise_against(split.escaped.emplace_back(beam.base()), beam.apex);
+    else split = split_beam(scene_.triangles, candidates, beam);
     const PredicateStats in_split = predicate_stats() - before;
     std::optional<SplitResult> observed;  // booking moves fragments into footprints: an observer sees a copy
     if (options_.on_split) observed = split;
-    count_split(split, out.stats);
+    if (!passes) count_split(split, out.stats);
     const PartFluxes parts = measure_parts(beam, split);
     const double scale = partition_scale(beam, parts, sink);
     book_escaped(beam, split, parts, scale, sink);
     book_fragments(beam, split, parts, scale, sink);
     store_footprints(beam, sink);
     name_children(beam, sink.children);
-    share_budget(beam, sink.children);
+    share_budget(beam, passes ? 0.0 : 1.0, sink.children);
     out.count_predicates(before);
     if (observed) notify(beam, candidates, *observed, sink, in_split);
-    report_progress(sink.ended);
+    report_progress(sink.ended, !passes);
     std::vector<BeamResult> children = trace_children(sink.children);
     out.append(children);
     return out;
@@ -631,14 +637,16 @@ class LightPass {
     }
   }
 
-  // The children share what is left of the beam's budget by the flux they carry.
-  void share_budget(const Beam& beam, std::vector<Beam>& children) const {
+  // The children share what is left of the beam's budget, less the split it
+  // spent (`spent`: 1, or 0 for a beam passed through its focus unsplit), by
+  // the flux they carry.
+  void share_budget(const Beam& beam, double spent, std::vector<Beam>& children) const {
     if (!std::isfinite(beam.budget)) return;
     std::vector<double> flux;
     double spawned = 0.0;
     for (const Beam& c : children) spawned += flux.emplace_back(magnitude(c.intensity) * measure(c, c.base()));
     for (std::size_t i = 0; i < children.size(); ++i)
-      children[i].budget = spawned > 0.0 ? std::max(0.0, beam.budget - 1.0) * flux[i] / spawned : 0.0;
+      children[i].budget = spawned > 0.0 ? std::max(0.0, beam.budget - spent) * flux[i] / spawned : 0.0;
   }
 
   // Shows the split to the options' observer: what it booked and spawned.
@@ -647,8 +655,8 @@ class LightPass {
     options_.on_split({beam, candidates, split, sink.out.ledger, sink.children, in_split});
   }
 
-  void report_progress(double ended) {
-    const std::uint64_t beams = beams_split_.fetch_add(1) + 1;
+  void report_progress(double ended, bool split) {
+    const std::uint64_t beams = beams_split_.fetch_add(split ? 1 : 0) + (split ? 1 : 0);
     if (!options_.progress || !(total_flux_ > 0.0)) return;
     const double done = done_.fetch_add(ended) + ended;
     options_.progress(std::min(1.0, done / total_flux_), beams);

@@ -50,9 +50,12 @@ class FRUSTRA_API Bvh {
   // axis-aligned plane the cone never crosses (compared on stored coordinates).
   // Conservative: no triangle that touches the cone is missed.
   // With `near`, boxes and triangles wholly on its non-positive side are left
-  // out too (the beam cannot reach them).
+  // out too (the beam cannot reach them). A `converging` cone (with a near
+  // plane) ends at its apex: triangles whose plane has the apex and the
+  // section on one side are left out too (a floor below a focus, say),
+  // decided exactly (compare_heights, orient3d_at_crossing).
   void query_cone(std::span<const Triangle> triangles, const Apex& apex, const ConvexPolygon& section,
-                  const PointPlane* near, std::vector<int>& out) const;
+                  const PointPlane* near, bool converging, std::vector<int>& out) const;
 
  private:
   struct Node {

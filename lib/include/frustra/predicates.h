@@ -35,6 +35,22 @@ inline Sign orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Apex& d)
   return -orient3d(d, a, b, c);
 }
 
+// Sign of q's height above the plane through a, b, c (along (b - a) x (c - a))
+// less p's, det(b - a, c - a, q - p): Positive when q lies farther that way.
+FRUSTRA_API Sign compare_heights(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& p, const Vec3& q);
+
+// orient3d(a, b, c, x) at the point x where the line from p through q meets
+// the plane through d, e, f; Zero also where it is parallel to that plane.
+FRUSTRA_API Sign orient3d_at_crossing(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, const Vec3& e,
+                                      const Vec3& f, const Vec3& p, const Vec3& q);
+
+// A bound on |t - 1|, where p + t (q - p) is the point at which the line from
+// p through q meets the plane through a, b, c: how far, as a share of q - p,
+// that point may lie from q (a point rounded onto the plane lies within
+// rounding of it). Infinity where no bound can be certified (the line all
+// but parallel to the plane).
+FRUSTRA_API double crossing_offset_bound(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& p, const Vec3& q);
+
 // One plane's side tests, prepared: the same sign as orient3d(a, b, c, x) for
 // many x, cheaper. The determinant is det(b - a, c - b, x - b) (for an apex at
 // infinity det(t, c - b, x - b)): equal to orient3d's, and its rows are
