@@ -301,6 +301,34 @@ TEST(Splitter, ConvergingCandidatesKeepWhatLiesWithinRoundingOfACorner) {
   EXPECT_EQ(candidates, std::vector<int>{0});
 }
 
+// A converging beam going up, from a section at y = -1 to a focus at the
+// origin, and a steep plane (x + y = -2) below the section: it crosses the
+// cone's sides where they run on behind the near plane (so no side test sets
+// it apart), it reaches in front of the near plane, and its triangle's box
+// holds the cone's; but its plane has the apex and the section on one side.
+// A triangle between section and focus is seen.
+TEST(Splitter, ConvergingCandidatesLeaveOutAPlaneBeyondTheirEnd) {
+  Beam beam;
+  beam.converging = true;
+  beam.apex = Apex(Vec3(0.0));
+  ConvexPolygon section{{{-0.5, -1, -0.5}, {0.5, -1, -0.5}, {0.0, -1, 0.5}}};
+  orient_positive(section, beam.apex);
+  beam.corners = section.v;
+  beam.near = PointPlane{Vec3(0, -1, 0), {1, -1, 0}, {0, -1, 1}};
+  if (beam.near->side(beam.apex) != Sign::Positive) beam.near = beam.near->flipped();
+  const std::vector<Triangle> tris{
+      {{Vec3(-51, 49, -50), Vec3(-51, 49, 50), Vec3(49, -51, 0)}},  // x + y = -2
+      {{Vec3(-5, -0.5, -5), Vec3(-5, -0.5, 5), Vec3(5, -0.5, 0)}}};  // before the focus
+  Bvh bvh;
+  bvh.build(tris);
+  std::vector<int> candidates;
+  beam_candidates(tris, bvh, beam, candidates);
+  EXPECT_EQ(candidates, std::vector<int>{1});
+  const SplitResult all = split_beam_exact(tris, all_indices(tris.size()), beam);
+  ASSERT_EQ(all.fragments.size(), 1u);
+  EXPECT_EQ(all.fragments[0].triangle, 1);
+}
+
 // A square occluder above a floor lit by a point light: the shadow is the
 // occluder's projection and the flux on the floor is the analytic one.
 TEST(Splitter, ExactShadowOfASquare) {
