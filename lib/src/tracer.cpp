@@ -991,8 +991,10 @@ class LightPass {
   // infinity) stay parallel through a flat interface, with one Fresnel factor:
   // exact, with nothing to fit. On a smooth triangle each corner's ray
   // refracts at its own shading normal (glass_at), and may focus to a real
-  // point: a converging child. `uncut` is the measure of the uncut fragment.
-  void refract(const FragmentHit& hit, const ConvexPolygon& piece, int depth, double uncut, SplitSink& sink) {
+  // point: a converging child. `uncut` is the measure of the uncut fragment;
+  // `reflected`, where a smooth piece's reflection is gathered (fresnel_split).
+  void refract(const FragmentHit& hit, const ConvexPolygon& piece, int depth, double uncut, SplitSink& sink,
+               Spectrum* reflected = nullptr) {
     const Beam& beam = hit.beam;
     const double m = measure(beam, piece);
     const Spectrum flux = beam.intensity * (m * hit.scale);
@@ -1020,7 +1022,17 @@ class LightPass {
     }
     const bool may_subdivide = depth < options_.max_fragment_subdivision;
     auto split_on = [&]() {
-      for (const ConvexPolygon& sub : subdivide(piece)) refract(hit, sub, depth + 1, uncut, sink);
+      // The cut is for the refraction: what a smooth triangular piece's
+      // quarters reflect is sent on as one reflection of the piece (see
+      // fresnel_split). A larger polygon is first cut into the triangles of
+      // its fan, each of which reflects so.
+      if (!hit.smooth() || reflected || piece.v.size() > 3) {
+        for (const ConvexPolygon& sub : subdivide(piece)) refract(hit, sub, depth + 1, uncut, sink, reflected);
+        return;
+      }
+      Spectrum sum(0.0);
+      for (const ConvexPolygon& sub : subdivide(piece)) refract(hit, sub, depth + 1, uncut, sink, &sum);
+      reflect(hit, piece, Spectrum(1.0), sum, whole, options_.max_fragment_subdivision, sink);
     };
     if (any_tir && !all_tir && may_subdivide) return split_on();
     const Vec3 c = piece.centroid();
@@ -1044,7 +1056,7 @@ class LightPass {
         const Vec3 d = hit.incoming(q);
         return glass_at(hit, q, d).transmitted(d);
       };
-    fresnel_split(hit, piece, r, fit.apex, fit.converging, flux, whole, ray_at, sink);
+    fresnel_split(hit, piece, r, fit.apex, fit.converging, flux, whole, ray_at, sink, reflected);
   }
 
   // The apex fitted to a child's true rays `dirs` at the corners `points` of
@@ -1094,10 +1106,17 @@ class LightPass {
   // Reflects r of a glass piece's flux and sends the rest on as a refracted
   // child from `apex` (`ray_at` gives its true rays, if it has any). The
   // piece is cut for its refraction (see refract); its reflection, which
-  // carries the lesser part, is not cut again.
+  // carries the lesser part, is not cut again. On a smooth triangle it is not
+  // cut with the refraction either: with `reflected`, the reflected flux is
+  // added there, for the triangle the cut began from to reflect as one beam
+  // (its true rays carry its curvature; cut with the refraction, the ball's
+  // internal reflections doubled its beams and those of their chains, for no
+  // accuracy measured).
   void fresnel_split(const FragmentHit& hit, const ConvexPolygon& piece, double r, const Apex& apex, bool converging,
-                     const Spectrum& flux, double whole, const RayAt& ray_at, SplitSink& sink) {
-    reflect(hit, piece, Spectrum(r), flux, whole, options_.max_fragment_subdivision, sink);
+                     const Spectrum& flux, double whole, const RayAt& ray_at, SplitSink& sink,
+                     Spectrum* reflected = nullptr) {
+    if (reflected) *reflected += flux * r;
+    else reflect(hit, piece, Spectrum(r), flux, whole, options_.max_fragment_subdivision, sink);
     // The glass's base colour tints what it transmits; the rest is absorbed.
     const Spectrum transmitted = flux * (1.0 - r);
     const Spectrum kept = transmitted * hit.material.base_color;
