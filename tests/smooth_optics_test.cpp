@@ -117,6 +117,35 @@ TEST(SmoothOptics, BallLensFocusesAtItsParaxialFocus) {
   EXPECT_NEAR(paraxial(apexes(pencils, 0.15, [](const Vec3& a) { return std::hypot(a.x, a.z); })), 0.0, 1e-3);
 }
 
+// Light from a point outside a smooth glass ball, its fragments cut twice for
+// their refraction: each triangle of a fragment's fan (the fragment itself,
+// if a triangle) reflects as one beam, whatever its refraction was cut into;
+// the ledger still balances.
+TEST(SmoothOptics, AGlassPieceCutForItsRefractionReflectsWhole) {
+  Scene s;
+  add_sphere(s, {0, 0, 0}, 1.0, 3, solid_glass(s, 1.5), true);
+  testing::add_point_light(s, {0.3, 4.0, 0.2}, Spectrum(1.0));
+  s.finalise();
+  std::mutex lock;
+  std::uint64_t reflected = 0, refracted = 0, fans = 0;
+  TraceOptions o;
+  o.max_fragment_subdivision = 2;
+  o.max_depth = 1;
+  o.on_split = [&](const SplitEvent& e) {
+    if (e.beam.medium != -1) return;  // from the air: no total internal reflection
+    const std::lock_guard<std::mutex> hold(lock);
+    for (const Fragment& f : e.split.fragments) fans += std::max<std::size_t>(1, f.polygon.v.size() - 2);
+    for (const Beam& c : e.children) (c.kind == BeamKind::Reflected ? reflected : refracted) += 1;
+  };
+  const LightTransport t = trace_lights(s, o);
+  EXPECT_LT(t.ledger.total().rel_imbalance(), 1e-12);
+  std::printf("fan triangles %llu, reflected %llu, refracted %llu\n", (unsigned long long)fans,
+              (unsigned long long)reflected, (unsigned long long)refracted);
+  EXPECT_GT(refracted, 2 * fans) << "the refraction is cut";
+  EXPECT_LE(reflected, fans);
+  EXPECT_GT(reflected, fans / 2);
+}
+
 // A glass rod (a smooth cylinder of radius R along z) under parallel light
 // across its axis focuses it to a line, paraxially at n R / (2 (n - 1)) from
 // the axis, as the ball does in its plane.
