@@ -166,6 +166,28 @@ TEST(Splitter, FragmentsAreWhatTheApexSees) {
   EXPECT_GT(checked, 45000);
 }
 
+// The beam's candidates among `tris` (into `candidates`): every triangle its
+// exact split sees is one, and splitting them gives what splitting all does.
+// Counts the triangles left out and the fragments.
+void check_candidates(const std::vector<Triangle>& tris, const Beam& beam, int trial, std::vector<int>& candidates,
+                      std::size_t& culled, std::size_t& fragments) {
+  Bvh bvh;
+  bvh.build(tris);
+  beam_candidates(tris, bvh, beam, candidates);
+  culled += tris.size() - candidates.size();
+  const SplitResult all = split_beam_exact(tris, all_indices(tris.size()), beam);
+  for (const Fragment& f : all.fragments)
+    ASSERT_TRUE(std::binary_search(candidates.begin(), candidates.end(), f.triangle))
+        << "trial " << trial << ": triangle " << f.triangle << " is seen but was culled";
+  fragments += all.fragments.size();
+  const SplitResult some = split_beam_exact(tris, candidates, beam);
+  ASSERT_EQ(some.fragments.size(), all.fragments.size()) << "trial " << trial;
+  for (std::size_t i = 0; i < some.fragments.size(); ++i) {
+    ASSERT_EQ(some.fragments[i].triangle, all.fragments[i].triangle) << "trial " << trial;
+    ASSERT_EQ(some.fragments[i].polygon.v, all.fragments[i].polygon.v) << "trial " << trial;
+  }
+}
+
 // The candidates a beam's cone query returns hold every triangle the beam
 // sees: splitting against all triangles (exactly) gives no fragment of one it
 // culled, and the split against the candidates alone is the same partition.
@@ -189,22 +211,9 @@ TEST(Splitter, CandidatesHoldEveryVisibleTriangle) {
     // contact with its side planes exact.
     tris.push_back({{beam.corners[0], beam.corners[1], beam.corners[0] + Vec3(0, -1, 0)}});
     tris.push_back({{beam.corners[1] + Vec3(0.5, 0, 0), beam.corners[2], beam.corners[2] + Vec3(0, -1, 0.5)}});
-    Bvh bvh;
-    bvh.build(tris);
     std::vector<int> candidates;
-    beam_candidates(tris, bvh, beam, candidates);
-    culled += tris.size() - candidates.size();
-    const SplitResult all = split_beam_exact(tris, all_indices(tris.size()), beam);
-    for (const Fragment& f : all.fragments)
-      ASSERT_TRUE(std::binary_search(candidates.begin(), candidates.end(), f.triangle))
-          << "trial " << trial << ": triangle " << f.triangle << " is seen but was culled";
-    fragments += all.fragments.size();
-    const SplitResult some = split_beam_exact(tris, candidates, beam);
-    ASSERT_EQ(some.fragments.size(), all.fragments.size()) << "trial " << trial;
-    for (std::size_t i = 0; i < some.fragments.size(); ++i) {
-      ASSERT_EQ(some.fragments[i].triangle, all.fragments[i].triangle) << "trial " << trial;
-      ASSERT_EQ(some.fragments[i].polygon.v, all.fragments[i].polygon.v) << "trial " << trial;
-    }
+    check_candidates(tris, beam, trial, candidates, culled, fragments);
+    if (HasFatalFailure()) return;
   }
   EXPECT_GT(fragments, 1000u);
   EXPECT_GT(culled, 1000u);
@@ -247,22 +256,9 @@ TEST(Splitter, ConvergingCandidatesHoldEveryVisibleTriangle) {
     // One through the apex, and a floor far below the focus.
     tris.push_back({{beam.apex.p, beam.apex.p + Vec3(1, -0.5, 0), beam.apex.p + Vec3(0, -0.5, 1)}});
     tris.push_back({{Vec3(-9, -3, -9), Vec3(-9, -3, 9), Vec3(9, -3, 0)}});
-    Bvh bvh;
-    bvh.build(tris);
     std::vector<int> candidates;
-    beam_candidates(tris, bvh, beam, candidates);
-    culled += tris.size() - candidates.size();
-    const SplitResult all = split_beam_exact(tris, all_indices(tris.size()), beam);
-    for (const Fragment& f : all.fragments)
-      ASSERT_TRUE(std::binary_search(candidates.begin(), candidates.end(), f.triangle))
-          << "trial " << trial << ": triangle " << f.triangle << " is seen but was culled";
-    fragments += all.fragments.size();
-    const SplitResult some = split_beam_exact(tris, candidates, beam);
-    ASSERT_EQ(some.fragments.size(), all.fragments.size()) << "trial " << trial;
-    for (std::size_t i = 0; i < some.fragments.size(); ++i) {
-      ASSERT_EQ(some.fragments[i].triangle, all.fragments[i].triangle) << "trial " << trial;
-      ASSERT_EQ(some.fragments[i].polygon.v, all.fragments[i].polygon.v) << "trial " << trial;
-    }
+    check_candidates(tris, beam, trial, candidates, culled, fragments);
+    if (HasFatalFailure()) return;
     // The floor lies wholly beyond the focus.
     EXPECT_FALSE(std::binary_search(candidates.begin(), candidates.end(), int(tris.size()) - 1)) << "trial " << trial;
   }
