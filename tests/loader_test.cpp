@@ -144,7 +144,9 @@ TEST(Loader, DegenerateTrianglesAreCountedNotTraced) {
 TEST(Loader, BadInputNamesFileAndElement) {
   expect_error("does_not_exist.gltf", "no such file");
   expect_error("not_json.gltf", "not a valid glTF file");
-  expect_error("truncated.glb", "not a valid glTF file");
+  expect_error("truncated.glb", "not a valid glTF file: GLB header: its length is 1024 bytes, the file 512");
+  // fuzz_loader's finding: tinygltf 2.7 copied past the end of a GLB whose BIN chunk claims more bytes than it holds.
+  expect_error("bin_chunk_overrun.glb", "not a valid glTF file: GLB chunk 1: it claims 80 bytes, 72 remain");
   expect_error("buffer_out_of_range.gltf", "bufferViews[0]: bytes [0, 48) lie outside buffer 0 (40 bytes)");
   expect_error("accessor_out_of_range.gltf", "accessors[0]: 4 elements from byte 0 do not fit in bufferView 0 (36 bytes)");
   expect_error("index_out_of_range.gltf", "meshes[0].primitives[0]: index 7 out of range (4 vertices)");

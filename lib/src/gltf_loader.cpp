@@ -1174,6 +1174,37 @@ void name_missing_file(const std::string& bytes, const std::string& name, const 
   }
 }
 
+// A GLB file's layout, checked before tinygltf reads it (2.7 trusts the
+// chunk lengths and copies past the end of a file whose BIN chunk claims more
+// bytes than it holds): a 12-byte header whose length fits the file, a JSON
+// chunk, then chunks whose 8-byte headers and contents fit the header's
+// length. Returns that length (tinygltf reads no further).
+std::size_t checked_glb_length(const std::string& bytes, const std::string& name) {
+  auto word = [&](std::size_t at) {
+    std::uint32_t w = 0;
+    std::memcpy(&w, bytes.data() + at, 4);
+    return std::size_t(w);
+  };
+  const std::string what = name + ": not a valid glTF file: GLB ";
+  if (bytes.size() < 20) throw SceneError(what + "header: " + std::to_string(bytes.size()) + " bytes, less than the 20 of its header and first chunk's");
+  const std::size_t length = word(8);
+  if (length > bytes.size() || length < 20)
+    throw SceneError(what + "header: its length is " + std::to_string(length) + " bytes, the file " +
+                     std::to_string(bytes.size()));
+  if (word(16) != 0x4E4F534Au) throw SceneError(what + "chunk 0: not a JSON chunk");
+  std::size_t at = 12;
+  for (int chunk = 0; at < length; ++chunk) {
+    if (length - at < 8)
+      throw SceneError(what + "chunk " + std::to_string(chunk) + ": its header runs past the file's end");
+    const std::size_t size = word(at);
+    if (size > length - at - 8)
+      throw SceneError(what + "chunk " + std::to_string(chunk) + ": it claims " + std::to_string(size) +
+                       " bytes, " + std::to_string(length - at - 8) + " remain");
+    at += 8 + size;
+  }
+  return length;
+}
+
 }  // namespace
 
 Scene load_gltf_from_memory(const std::string& bytes, const std::string& name,
@@ -1187,9 +1218,9 @@ Scene load_gltf_from_memory(const std::string& bytes, const std::string& name,
   bool ok;
   if (bytes.size() > std::numeric_limits<unsigned int>::max()) throw SceneError(name + ": file too large");
   if (bytes.size() >= 4 && bytes.compare(0, 4, "glTF") == 0) {
-    ok = parser.LoadBinaryFromMemory(&model, &err, &warn,
-                                     reinterpret_cast<const unsigned char*>(bytes.data()),
-                                     unsigned(bytes.size()), base_dir);
+    const std::size_t length = checked_glb_length(bytes, name);
+    ok = parser.LoadBinaryFromMemory(&model, &err, &warn, reinterpret_cast<const unsigned char*>(bytes.data()),
+                                     unsigned(length), base_dir);
   } else {
     ok = parser.LoadASCIIFromString(&model, &err, &warn, bytes.data(), unsigned(bytes.size()), base_dir);
   }
