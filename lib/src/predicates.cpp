@@ -293,16 +293,21 @@ Sign orient3d(const Apex& a, const Vec3& b, const Vec3& c, const Vec3& d) {
 
 namespace {
 
-// det(b - a, c - a, q - p) exactly; cold, as above.
+// det(b - a, c - a, x - a) in the number type NT, from the doubles given.
+template <class NT>
+NT height(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& x) {
+  const NT ux = NT(b.x) - NT(a.x), uy = NT(b.y) - NT(a.y), uz = NT(b.z) - NT(a.z);
+  const NT vx = NT(c.x) - NT(a.x), vy = NT(c.y) - NT(a.y), vz = NT(c.z) - NT(a.z);
+  const NT wx = NT(x.x) - NT(a.x), wy = NT(x.y) - NT(a.y), wz = NT(x.z) - NT(a.z);
+  return wx * (uy * vz - uz * vy) + wy * (uz * vx - ux * vz) + wz * (ux * vy - uy * vx);
+}
+
+// det(b - a, c - a, q - p) exactly, as the difference of the two heights;
+// cold, as above.
 [[gnu::noinline, gnu::cold]] Sign compare_heights_beyond_filter(ThreadState& st, const Vec3& a, const Vec3& b,
                                                                 const Vec3& c, const Vec3& p, const Vec3& q) {
   ++st.stats.filter_failures;
-  using NT = CGAL::Mpzf;
-  const NT ux = NT(b.x) - NT(a.x), uy = NT(b.y) - NT(a.y), uz = NT(b.z) - NT(a.z);
-  const NT vx = NT(c.x) - NT(a.x), vy = NT(c.y) - NT(a.y), vz = NT(c.z) - NT(a.z);
-  const NT wx = NT(q.x) - NT(p.x), wy = NT(q.y) - NT(p.y), wz = NT(q.z) - NT(p.z);
-  return counted(st, from_cgal(CGAL::sign(wx * (uy * vz - uz * vy) + wy * (uz * vx - ux * vz) +
-                                          wz * (ux * vy - uy * vx))));
+  return counted(st, from_cgal(CGAL::sign(height<CGAL::Mpzf>(a, b, c, q) - height<CGAL::Mpzf>(a, b, c, p))));
 }
 
 }  // namespace
@@ -320,15 +325,6 @@ Sign compare_heights(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& p,
 }
 
 namespace {
-
-// det(b - a, c - a, x - a) in the number type NT, from the doubles given.
-template <class NT>
-NT height(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& x) {
-  const NT ux = NT(b.x) - NT(a.x), uy = NT(b.y) - NT(a.y), uz = NT(b.z) - NT(a.z);
-  const NT vx = NT(c.x) - NT(a.x), vy = NT(c.y) - NT(a.y), vz = NT(c.z) - NT(a.z);
-  const NT wx = NT(x.x) - NT(a.x), wy = NT(x.y) - NT(a.y), wz = NT(x.z) - NT(a.z);
-  return wx * (uy * vz - uz * vy) + wy * (uz * vx - ux * vz) + wz * (ux * vy - uy * vx);
-}
 
 // With heights H of the plane (a, b, c) and G of (d, e, f), the crossing is
 // x = p + (q - p) G(p) / (G(p) - G(q)), so H(x) = (G(p) H(q) - G(q) H(p)) /
