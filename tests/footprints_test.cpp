@@ -44,7 +44,6 @@ Written random_footprint(std::mt19937_64& rng, std::size_t pieces) {
   for (std::size_t k = 3 + rng() % 4; k > 0; --k) w.section.v.push_back(point());
   if (rng() % 2)
     for (std::size_t k = w.section.v.size(); k > 0; --k) w.source.v.push_back(point());
-  w.record.source_reversed = rng() % 2 == 0;
   if (rng() % 2) w.medium = PointPlane{Apex(point()), point(), point()};
   for (std::size_t p = 0; p < pieces; ++p) {
     ConvexPolygon poly;
@@ -72,7 +71,6 @@ void expect_same(const Written& w, const Footprint& f) {
   }
   EXPECT_TRUE(std::equal(f.beam_section.v.begin(), f.beam_section.v.end(), w.section.v.begin(), w.section.v.end()));
   EXPECT_TRUE(std::equal(f.source.v.begin(), f.source.v.end(), w.source.v.begin(), w.source.v.end()));
-  EXPECT_EQ(f.source_reversed, w.record.source_reversed);
   ASSERT_EQ(f.pieces.size(), w.pieces.size());
   std::size_t k = 0;
   for (const PolygonView p : f.pieces) {
@@ -179,38 +177,38 @@ double integral_over(const Scene& scene, const Footprint& f, const Vec3& normal,
   return sum;
 }
 
-// Over each triangle of its landing's fan from the first corner the light
-// has (each a map of its own), a footprint shown through its source carries
-// the beam's flux through that triangle of its section: I times the solid
-// angle the apex sees it under, or its area across parallel rays. Turned
-// over (stored reversed, as the true rays' landing is when they crossed a
-// focus), the fan is still the one the light pass cut: from the first corner
-// as the beam has it.
+// A footprint shown through its source triangle carries the beam's flux
+// through that triangle of its section, wherever the true rays land it: I
+// times the solid angle the apex sees it under, or its area across parallel
+// rays. Turned over (stored reversed, as the true rays' landing is when they
+// crossed a focus) it carries the same. Two fan triangles of one section
+// whose landings overlap (the true rays folded it over) each carry their own.
 TEST(Footprints, ShownThroughTheSourceTheyCarryItsFlux) {
   const Scene scene;
   // A quadrilateral section at z = 1 landing at z = -0.5 by two different
-  // affine maps on its fan triangles (0, 1, 2) and (0, 2, 3).
+  // affine maps on its fan triangles (0, 1, 2) and (0, 2, 3); the folded
+  // landing puts corner 3 where the second triangle covers part of the first.
   const std::vector<Vec3> source{{0.1, 0.1, 1.0}, {0.4, 0.0, 1.0}, {0.5, 0.3, 1.0}, {0.15, 0.45, 1.0}};
   const std::vector<Vec3> landing{{0.3, 0.2, -0.5}, {1.1, 0.1, -0.5}, {1.0, 0.9, -0.5}, {0.2, 1.3, -0.5}};
+  const std::vector<Vec3> folded{{0.3, 0.2, -0.5}, {1.1, 0.1, -0.5}, {1.0, 0.9, -0.5}, {1.3, 0.3, -0.5}};
   const Vec3 normal(0.0, 0.0, 1.0);
-  for (const bool parallel : {false, true})
-    for (const bool reversed : {false, true}) {
-      Footprint f;
-      f.apex = parallel ? Apex::infinite(glm::normalize(Vec3(0.1, 0.2, -1.0))) : Apex(Vec3(0.2, -0.1, 1.8));
-      f.intensity = Spectrum(3.0);
-      f.density = 0.75;
-      std::vector<Vec3> s = source, l = landing;
-      if (reversed) std::reverse(s.begin(), s.end()), std::reverse(l.begin(), l.end());
-      f.source = {s};
-      f.beam_section = {l};
-      f.source_reversed = reversed;
-      for (std::size_t j = 1; j + 1 < source.size(); ++j) {
-        const double expected =
-            3.0 * 0.75 * beam_measure(ConvexPolygon{{source[0], source[j], source[j + 1]}}, f.apex);
-        EXPECT_NEAR(integral_over(scene, f, normal, landing[0], landing[j], landing[j + 1]), expected, 1e-5 * expected)
-            << (parallel ? "parallel" : "from a point") << (reversed ? ", turned over" : "") << ", fan triangle " << j;
-      }
-    }
+  for (const auto* land : {&landing, &folded})
+    for (const bool parallel : {false, true})
+      for (const bool reversed : {false, true})
+        for (std::size_t j = 1; j + 1 < source.size(); ++j) {
+          Footprint f;
+          f.apex = parallel ? Apex::infinite(glm::normalize(Vec3(0.1, 0.2, -1.0))) : Apex(Vec3(0.2, -0.1, 1.8));
+          f.intensity = Spectrum(3.0);
+          f.density = 0.75;
+          std::vector<Vec3> s{source[0], source[j], source[j + 1]}, l{(*land)[0], (*land)[j], (*land)[j + 1]};
+          if (reversed) std::reverse(s.begin(), s.end()), std::reverse(l.begin(), l.end());
+          f.source = {s};
+          f.beam_section = {l};
+          const double expected = 3.0 * 0.75 * beam_measure(ConvexPolygon{{source[0], source[j], source[j + 1]}}, f.apex);
+          EXPECT_NEAR(integral_over(scene, f, normal, l[0], l[1], l[2]), expected, 1e-5 * expected)
+              << (land == &folded ? "folded, " : "") << (parallel ? "parallel" : "from a point")
+              << (reversed ? ", turned over" : "") << ", fan triangle " << j;
+        }
 }
 
 TEST(Footprints, OnPlaneMemoTrimmedAfterALargeSplitStartsEmpty) {

@@ -513,6 +513,17 @@ TEST(SmoothOptics, FootprintsShowTheFluxTheyDeposit) {
     const bool spot = std::any_of(s.lights.begin(), s.lights.end(), [](const Light& l) { return l.kind == LightKind::Spot; });
     EXPECT_NEAR(shown, deposited, (spot ? 1e-6 : 1e-9) * deposited) << name;
   }
+  // Uncut, the smooth ball sends on curved beams of four and more corners
+  // whose true rays fold their landings over (two fan triangles' landings
+  // overlap): each shows its own light there. Shown by the fan triangle a
+  // point lies in, they showed 1.5e-4 more than the ledger booked.
+  const Scene s = load_gltf(testing::data_dir() + "/scenes/default.gltf");
+  TraceOptions uncut;
+  uncut.max_fragment_subdivision = 0;
+  const LightTransport t = trace_lights(s, uncut);
+  const double shown = shown_flux(s, t), deposited = t.ledger.total().deposited.x;
+  std::printf("scenes/default.gltf uncut: footprints show %.9g W, the ledger deposited %.9g W\n", shown, deposited);
+  EXPECT_NEAR(shown, deposited, 1e-6 * deposited);
 }
 
 }  // namespace

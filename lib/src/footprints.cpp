@@ -57,6 +57,10 @@ std::uint64_t light_signature(const Footprint& f) {
   mix(double(f.light));
   mix(f.apex.at_infinity ? 1.0 : 0.0);
   if (f.converging) mix(2.0);
+  // Shown through its section, each fan triangle's map has its own area
+  // ratio: the light jumps from one triangle's footprint to the next.
+  for (const Vec3& v : f.source.v)
+    for (int k = 0; k < 3; ++k) mix(v[k]);
   return h;
 }
 
@@ -288,18 +292,16 @@ void FootprintIndex::pieces_near(int tri, bool front, const Bounds3& box, std::v
 
 namespace {
 
-// The irradiance of a footprint with a source frame (Footprint::source) at x:
-// the point u of the beam's section that lands at x by the affine map of the
-// landing's fan triangle holding x, the beam's flux per unit area of its
+// The irradiance of a footprint with a source triangle (Footprint::source) at
+// x: the point u of the beam's section that the affine map of its landing
+// triangle onto the source takes x to, the beam's flux per unit area of its
 // section there (its intensity times the solid angle its apex sees per unit
-// area, weighted by the falloff), times the area ratio of the fan triangle's
-// section over its landing. Integrated over a piece it is the beam's flux
-// through the piece's preimage, exactly: what the ledger booked for it.
+// area, weighted by the falloff), times the area ratio of the source over the
+// landing. Integrated over a piece it is the beam's flux through the piece's
+// preimage, exactly: what the ledger booked for it.
 Spectrum through_source(const Scene& scene, const Footprint& f, const Vec3& x, const Vec3& unit_normal,
                         const Vec3* shading) {
-  // The fan the light pass cut the footprint along runs from the first
-  // corner as the beam has it (the last as stored, when turned over).
-  const std::optional<FanTriangle> t = fan_triangle(f.beam_section.v, x, f.source_reversed);
+  const std::optional<FanTriangle> t = fan_triangle(f.beam_section.v, x);
   if (!t) return Spectrum(0.0);
   const std::span<const Vec3> land = f.beam_section.v, src = f.source.v;
   const Vec3 u = src[t->a] * t->wa + src[t->b] * t->wb + src[t->c] * t->wc;
@@ -353,15 +355,7 @@ Spectrum FootprintIndex::irradiance(const Scene& scene, int tri, const Vec3& x, 
   std::optional<Vec3> shading;
   if (scene.triangles[tri].shading >= 0) shading = scene.shading_normal(tri, x);
   for_each_lighting(tri, x, front, [&](std::uint32_t i, const Footprint& f) {
-    if (signature) {
-      *signature += signatures_[i];
-      // A footprint shown through its section jumps across its fan's
-      // diagonals (each triangle's map has its own area ratio): which
-      // triangle is part of which light this is.
-      if (!f.source.v.empty())
-        if (const std::optional<FanTriangle> t = fan_triangle(f.beam_section.v, x, f.source_reversed))
-          *signature += (std::uint64_t(t->b) + 1) * 0x9e3779b97f4a7c15ull;
-    }
+    if (signature) *signature += signatures_[i];
     e += footprint_irradiance(scene, f, x, n, shading ? &*shading : nullptr);
   });
   return e;

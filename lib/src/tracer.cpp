@@ -217,6 +217,7 @@ struct Landing {
 struct FootprintDraft {
   Footprint record;  // its views are set when it is stored
   ConvexPolygon section, source;
+  int fan = 0;  // the fan triangle of the section shown through (Footprint::source), or 0
   std::optional<PointPlane> medium_entry;
   std::vector<ConvexPolygon> pieces;
 };
@@ -846,7 +847,6 @@ class LightPass {
   }
 
   void draft_footprint(const FragmentHit& hit, ConvexPolygon&& piece, SplitSink& sink) const {
-    std::vector<FootprintDraft>& drafts = sink.drafts;
     // A beam with true rays shows the light it booked: their density, times the
     // partition's scale, which hands on what the true rays took off the
     // split's fragments (see partition_scale). A footprint shown through its
@@ -857,36 +857,62 @@ class LightPass {
                            : !through_source     ? hit.scale
                            : hit.at.density > 0.0 ? hit.scale / hit.at.density
                                                   : 0.0;  // a sliver that carries nothing
-    if (drafts.empty() || drafts.back().record.triangle != hit.triangle || drafts.back().record.front != hit.front ||
-        drafts.back().record.density != density || drafts.back().source.empty() == through_source) {
-      const Beam& beam = hit.beam;
-      FootprintDraft& d = drafts.emplace_back();
-      Footprint& f = d.record;
-      f.triangle = hit.triangle;
-      f.light = beam.light;
-      f.front = hit.front;
-      f.apex = beam.apex;
-      f.density = density;
-      f.intensity = beam.intensity;
-      f.axis = beam.axis;
-      f.converging = beam.converging;
-      d.section = hit.at.recut ? hit.at.section() : beam.base();
-      if (through_source) {
-        d.source = beam.base();
-        f.source_reversed = hit.at.crossed;
-        if (hit.at.crossed) std::reverse(d.source.v.begin(), d.source.v.end());
-      }
-      if (attenuates(beam)) {
-        d.medium_entry = beam.start;
-        f.extinction = medium_of(beam).extinction();
-        f.in_fog = beam.medium < 0;
-      }
+    if (!through_source) return footprint_draft(hit, density, 0, sink).pieces.push_back(std::move(piece));
+    // Each piece within one fan triangle, on whose map the light is smooth,
+    // in a footprint of that triangle's: where the true rays fold the landing
+    // over (its fan triangles overlap), a point lies in pieces of two, and
+    // each brings the light of its own preimage. Cut here, not kept from
+    // land: in a medium the piece is a part of the fragment (attenuated_pieces).
+    for (auto& [p, j] : fan_pieces(hit.beam, hit.at, piece))
+      footprint_draft(hit, density, j, sink).pieces.push_back(std::move(p));
+  }
+
+  // The draft the pieces of `hit` with this density go to, shown as the apex
+  // has them (`fan` 0) or through fan triangle `fan` of the section: the last
+  // draft if it is for the same side of the same triangle and shows them so
+  // (through a fan triangle, any of the trailing drafts for that side: a
+  // fragment's pieces alternate between them), else a new one.
+  FootprintDraft& footprint_draft(const FragmentHit& hit, double density, int fan, SplitSink& sink) const {
+    std::vector<FootprintDraft>& drafts = sink.drafts;
+    for (auto d = drafts.rbegin(); d != drafts.rend(); ++d) {
+      if (d->record.triangle != hit.triangle || d->record.front != hit.front) break;
+      if (d->record.density == density && d->fan == fan) return *d;
+      if (fan == 0) break;
     }
-    if (!through_source) return drafts.back().pieces.push_back(std::move(piece));
-    // Each piece within one fan triangle, where the irradiance is smooth. Cut
-    // here, not kept from land: in a medium the piece is a part of the
-    // fragment (attenuated_pieces).
-    for (auto& [p, j] : fan_pieces(hit.beam, hit.at, piece)) drafts.back().pieces.push_back(std::move(p));
+    const Beam& beam = hit.beam;
+    FootprintDraft& d = drafts.emplace_back();
+    d.fan = fan;
+    Footprint& f = d.record;
+    f.triangle = hit.triangle;
+    f.light = beam.light;
+    f.front = hit.front;
+    f.apex = beam.apex;
+    f.density = density;
+    f.intensity = beam.intensity;
+    f.axis = beam.axis;
+    f.converging = beam.converging;
+    if (fan > 0) {
+      // The landing's fan triangle and the section's it came from, turned
+      // over where the true rays crossed a focus.
+      const std::vector<Vec3>& land = hit.at.frame->v;
+      const std::size_t k[3] = {0, std::size_t(fan), std::size_t(fan) + 1};
+      for (std::size_t i : k) {
+        d.section.v.push_back(land[i]);
+        d.source.v.push_back(beam.corners[i]);
+      }
+      if (hit.at.crossed) {
+        std::reverse(d.section.v.begin(), d.section.v.end());
+        std::reverse(d.source.v.begin(), d.source.v.end());
+      }
+    } else {
+      d.section = hit.at.recut ? hit.at.section() : beam.base();
+    }
+    if (attenuates(beam)) {
+      d.medium_entry = beam.start;
+      f.extinction = medium_of(beam).extinction();
+      f.in_fog = beam.medium < 0;
+    }
+    return d;
   }
 
   // A glass fragment, refracted with the ior of the beam's band; light not
@@ -1022,11 +1048,9 @@ class LightPass {
     }
     const bool may_subdivide = depth < options_.max_fragment_subdivision;
     auto split_on = [&]() {
-      // The cut is for the refraction: what a smooth triangular piece's
-      // quarters reflect is sent on as one reflection of the piece (see
-      // fresnel_split). A larger polygon is first cut into the triangles of
-      // its fan, each of which reflects so.
-      if (!hit.smooth() || reflected || piece.v.size() > 3) {
+      // The cut is for the refraction: what a smooth piece's parts reflect
+      // is sent on as one reflection of the piece (see fresnel_split).
+      if (!hit.smooth() || reflected) {
         for (const ConvexPolygon& sub : subdivide(piece)) refract(hit, sub, depth + 1, uncut, sink, reflected);
         return;
       }

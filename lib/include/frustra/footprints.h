@@ -56,16 +56,16 @@ struct FRUSTRA_API Footprint {
   bool in_fog = false;
   std::string_view beam;              // the id of the beam that deposited it (see Beam::id)
   PolygonView beam_section;           // the beam's corners, for the half-open rule
-  // For a curved beam landed by its true rays (beam_section is then where
-  // they land): the beam's corners, vertex for vertex. The light at x is the
-  // beam's through the point of its section that the affine map of x's fan
-  // triangle takes it back to, times the density (the partition's scale; see
-  // footprint_irradiance). Empty: the apex's irradiance times the density.
+  // For a curved beam landed by its true rays: one triangle of the fan of
+  // its section from corner 0 (corners 0, j, j + 1), and beam_section is then
+  // where that triangle's true rays land (both turned over where the rays
+  // crossed a focus on the way). The light at x is the beam's through the
+  // point of the source that the affine map of beam_section onto it takes x
+  // to, times the density (the partition's scale; see footprint_irradiance).
+  // One footprint per fan triangle: where the true rays fold the landing
+  // over, the landings of two overlap, and each shows its own light there.
+  // Empty: the apex's irradiance times the density.
   PolygonView source;
-  // Whether the true rays crossed a focus on the way: beam_section (and
-  // source with it) is then their landing reversed, and the fan runs from
-  // its last vertex.
-  bool source_reversed = false;
   PolygonList pieces;                 // convex, on the triangle, inside positive
 };
 
