@@ -524,6 +524,14 @@ TEST(SmoothOptics, FootprintsShowTheFluxTheyDeposit) {
   const double shown = shown_flux(s, t), deposited = t.ledger.total().deposited.x;
   std::printf("scenes/default.gltf uncut: footprints show %.9g W, the ledger deposited %.9g W\n", shown, deposited);
   EXPECT_NEAR(shown, deposited, 1e-6 * deposited);
+  // The camera's half-open rule reads each footprint's section as a positive
+  // cone from its apex: a fan triangle the true rays folded over is turned
+  // (86 of the 11,380 shown through their sections here were not, and their
+  // light was missing wherever the camera samples).
+  std::size_t turned = 0;
+  for (const Footprint& f : t.footprints)
+    turned += orient3d(f.apex, f.beam_section.v[0], f.beam_section.v[1], f.beam_section.v[2]) != Sign::Positive;
+  EXPECT_EQ(turned, 0u);
 }
 
 }  // namespace

@@ -893,14 +893,17 @@ class LightPass {
     f.converging = beam.converging;
     if (fan > 0) {
       // The landing's fan triangle and the section's it came from, turned
-      // over where the true rays crossed a focus.
+      // over where the landing winds the other way seen from the apex (the
+      // camera's half-open rule reads it as a positive cone): where the true
+      // rays crossed a focus, or fold the landing over at this triangle.
       const std::vector<Vec3>& land = hit.at.frame->v;
       const std::size_t k[3] = {0, std::size_t(fan), std::size_t(fan) + 1};
       for (std::size_t i : k) {
         d.section.v.push_back(land[i]);
         d.source.v.push_back(beam.corners[i]);
       }
-      if (hit.at.crossed) {
+      const std::vector<Vec3>& t = d.section.v;
+      if (orient3d(beam.apex, t[0], t[1], t[2]) == Sign::Negative) {
         std::reverse(d.section.v.begin(), d.section.v.end());
         std::reverse(d.source.v.begin(), d.source.v.end());
       }
