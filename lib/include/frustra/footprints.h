@@ -58,8 +58,9 @@ struct FRUSTRA_API Footprint {
   PolygonView beam_section;           // the beam's corners, for the half-open rule
   // For a curved beam landed by its true rays: one triangle of the fan of
   // its section from corner 0 (corners 0, j, j + 1), and beam_section is then
-  // where that triangle's true rays land (both turned over where the rays
-  // crossed a focus on the way). The light at x is the beam's through the
+  // where that triangle's true rays land (both turned over where that winds
+  // the other way seen from the apex: the rays crossed a focus on the way, or
+  // fold the landing over there). The light at x is the beam's through the
   // point of the source that the affine map of beam_section onto it takes x
   // to, times the density (the partition's scale; see footprint_irradiance).
   // One footprint per fan triangle: where the true rays fold the landing
