@@ -45,18 +45,17 @@ Vec3 interpolate(const ConvexPolygon& frame, std::span<const Vec3> values, const
   return values[t->a] * t->wa + values[t->b] * t->wb + values[t->c] * t->wc;
 }
 
-std::optional<FanTriangle> fan_triangle(std::span<const Vec3> frame, const Vec3& x, bool reversed) {
+std::optional<FanTriangle> fan_triangle(std::span<const Vec3> frame, const Vec3& x) {
   // The fan triangle whose smallest barycentric coordinate of x is largest:
   // the one that holds x, or for a point just outside (rounding) the nearest.
   // A field interpolated over the fan is continuous across its diagonals, so
   // near one either choice gives the same value to rounding: a construction,
   // not a decision.
   const std::size_t n = frame.size();
-  auto index = [&](std::size_t k) { return reversed ? n - 1 - k : k; };
   double best = -INFINITY;
   std::optional<FanTriangle> out;
   for (std::size_t j = 1; j + 1 < n; ++j) {
-    const FanTriangle t{index(0), index(j), index(j + 1)};
+    const FanTriangle t{0, j, j + 1};
     const Vec3 &a = frame[t.a], &b = frame[t.b], &c = frame[t.c];
     const Vec3 nl = glm::cross(b - a, c - a);
     const double nn = glm::dot(nl, nl);

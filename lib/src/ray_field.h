@@ -40,14 +40,13 @@ Vec3 interpolate_ray(const ConvexPolygon& frame, std::span<const Vec3> dirs, con
 // not normalised.
 Vec3 interpolate(const ConvexPolygon& frame, std::span<const Vec3> values, const Vec3& x);
 
-// The triangle of the fan of `frame` from its first vertex (with `reversed`,
-// of the frame read backwards: from its last) that holds x, or for a point
-// just outside (rounding) the nearest: its vertices' indices into `frame`
+// The triangle of the fan of `frame` from its first vertex that holds x, or
+// for a point just outside (rounding) the nearest: its vertices' indices into `frame`
 // and x's barycentric coordinates in it. Nothing when every one is degenerate.
 struct FanTriangle {
   std::size_t a = 0, b = 0, c = 0;
   double wa = 0.0, wb = 0.0, wc = 0.0;
 };
-std::optional<FanTriangle> fan_triangle(std::span<const Vec3> frame, const Vec3& x, bool reversed = false);
+std::optional<FanTriangle> fan_triangle(std::span<const Vec3> frame, const Vec3& x);
 
 }  // namespace frustra
