@@ -209,6 +209,7 @@ class TreeWriter {
                   {"scattered", spectrum(e.booked.scattered)},
                   {"culled", spectrum(e.booked.culled)},
                   {"truncated", spectrum(e.booked.truncated)},
+                  {"shading_gain", spectrum(e.booked.shading_gain)},
                   {"children", json::array()}};
     for (const Beam& c : e.children) j["ended"]["children"].push_back(c.id);
     j["split"] = {{"candidates", e.candidates.size()},

@@ -26,6 +26,11 @@ void add_report(json& a, const json& b, const std::string& name) {
   auto add_entry = [](json& x, const json& y) {
     for (const char* term : {"emitted", "deposited", "escaped", "absorbed", "scattered", "culled", "truncated"})
       for (const char* band : {"r", "g", "b", "sum"}) x[term][band] = x[term][band].get<double>() + y[term][band].get<double>();
+    // Ledgers written before the shading gain was booked lack it: theirs is 0.
+    if (!y.contains("shading_gain")) return;
+    if (!x.contains("shading_gain")) x["shading_gain"] = {{"r", 0.0}, {"g", 0.0}, {"b", 0.0}, {"sum", 0.0}};
+    for (const char* band : {"r", "g", "b", "sum"})
+      x["shading_gain"][band] = x["shading_gain"][band].get<double>() + y["shading_gain"][band].get<double>();
   };
   for (std::size_t i = 0; i < a["lights"].size(); ++i) {
     if (a["lights"][i]["light"] != b["lights"][i]["light"])
@@ -44,12 +49,13 @@ void add_report(json& a, const json& b, const std::string& name) {
 }
 
 void rebalance(json& e) {
-  double emitted = 0.0, rest = 0.0;
+  double emitted = 0.0, gain = 0.0, rest = 0.0;
   for (const char* band : {"r", "g", "b"}) {
     emitted += e["emitted"][band].get<double>();
+    if (e.contains("shading_gain")) gain += e["shading_gain"][band].get<double>();
     for (const char* term : {"deposited", "escaped", "absorbed", "scattered", "culled", "truncated"}) rest += e[term][band].get<double>();
   }
-  e["rel_imbalance"] = emitted > 0.0 ? std::abs(emitted - rest) / emitted : 0.0;
+  e["rel_imbalance"] = emitted > 0.0 ? std::abs(emitted + gain - rest) / emitted : 0.0;
 }
 
 }  // namespace

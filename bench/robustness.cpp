@@ -102,7 +102,8 @@ Outcome trace_and_check(const Subject& subject, Kernel kernel, int max_depth, bo
   const LightTransport t = trace_lights(scene, options);
   out.seconds = std::max(0.0, t.stats.seconds - checking);
   const LedgerEntry e = t.ledger.total();
-  for (const Spectrum& s : {e.emitted, e.deposited, e.escaped, e.absorbed, e.culled, e.truncated})
+  for (const Spectrum& s :
+       {e.emitted, e.deposited, e.escaped, e.absorbed, e.scattered, e.culled, e.truncated, e.shading_gain})
     if (!finite(s)) out.defects |= kNaN;
   for (const Footprint& f : t.footprints)
     if (!finite(f.intensity)) out.defects |= kNaN;

@@ -35,7 +35,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   };
   const LightTransport t = trace_lights(scene, options);
   const LedgerEntry e = t.ledger.total();
-  for (const Spectrum& s : {e.emitted, e.deposited, e.escaped, e.absorbed, e.culled, e.truncated})
+  for (const Spectrum& s :
+       {e.emitted, e.deposited, e.escaped, e.absorbed, e.scattered, e.culled, e.truncated, e.shading_gain})
     if (!finite(s)) std::abort();
   if (!(e.rel_imbalance() <= 1e-9)) std::abort();
   for (const Footprint& f : t.footprints)

@@ -321,7 +321,8 @@ Audit audit(const Scene& scene, Kernel kernel, int max_depth) {
   };
   a.transport = trace_lights(scene, options);
   const LedgerEntry e = a.transport.ledger.total();
-  for (const Spectrum& s : {e.emitted, e.deposited, e.escaped, e.absorbed, e.scattered, e.culled, e.truncated})
+  for (const Spectrum& s :
+       {e.emitted, e.deposited, e.escaped, e.absorbed, e.scattered, e.culled, e.truncated, e.shading_gain})
     a.finite = a.finite && finite(s);
   for (const Footprint& f : a.transport.footprints) a.finite = a.finite && finite(f.intensity);
   return a;

@@ -105,7 +105,8 @@ TEST_P(RealAsset, RendersLitBalancedAndTheSameAtAnyScaleOrPlace) {
   const Outcome o = render(load_variant(asset, variant), max_beams);
   const LedgerEntry e = o.transport.ledger.total();
   EXPECT_LE(e.rel_imbalance(), 1e-12);
-  for (const Spectrum& x : {e.emitted, e.deposited, e.escaped, e.absorbed, e.scattered, e.culled, e.truncated})
+  for (const Spectrum& x : {e.emitted, e.deposited, e.escaped, e.absorbed, e.scattered, e.culled, e.truncated,
+                            e.shading_gain})
     EXPECT_TRUE(finite(x));
   EXPECT_GT(sum(e.deposited), 0.1 * sum(e.emitted));
   if (budgeted(asset)) {

@@ -534,5 +534,47 @@ TEST(SmoothOptics, FootprintsShowTheFluxTheyDeposit) {
   EXPECT_EQ(turned, 0u);
 }
 
+// Veach's adjoint for shading normals: a flat square (side 2, facing +y) whose
+// vertex normals all lean by alpha from its face's, under a sun straight
+// above. Its mirror reflects about the leaning normal, carrying
+// |r.n_g| / |d.n_g| = cos 2 alpha of the light (|d.n_s| = |r.n_s|); glass
+// reflects so its Fresnel share and refracts the rest by angle t (sin alpha =
+// n sin t), carrying cos alpha cos(alpha - t) / cos t of it. The ledger books
+// what the adjoint adds or takes, and balances.
+double first_shading_gain(MaterialKind kind, double alpha) {
+  Scene s;
+  const int material = kind == MaterialKind::Glass ? solid_glass(s, 1.5) : add_material(s, Spectrum(1.0), kind);
+  testing::add_quad(s, {-1, 0, -1}, {-1, 0, 1}, {1, 0, 1}, {1, 0, -1}, material);
+  const Vec3 leaning(std::sin(alpha), std::cos(alpha), 0.0);
+  for (Triangle& t : s.triangles) {
+    EXPECT_GT(t.normal().y, 0.0);
+    t.shading = int(s.vertex_normals.size());
+    s.vertex_normals.push_back({leaning, leaning, leaning});
+  }
+  add_directional_light(s, {0, -1, 0}, Spectrum(1.0));
+  s.finalise();
+  std::mutex lock;
+  double gain = 0.0;
+  TraceOptions o;
+  o.on_split = [&](const SplitEvent& e) {
+    const std::lock_guard<std::mutex> hold(lock);
+    if (e.beam.generation == 0) gain += sum(e.booked.shading_gain);
+  };
+  const LightTransport t = trace_lights(s, o);
+  EXPECT_LT(t.ledger.total().rel_imbalance(), 1e-12);
+  EXPECT_NEAR(sum(t.ledger.total().shading_gain), gain, 1e-12) << "nothing else has a shading normal";
+  return gain;
+}
+
+TEST(SmoothOptics, ShadingNormalsCarryTheirAdjoint) {
+  const double alpha = 0.2, on_square = 3 * 4.0;  // W: three bands of irradiance 1 on 4 m^2
+  EXPECT_NEAR(first_shading_gain(MaterialKind::Mirror, alpha), on_square * (std::cos(2 * alpha) - 1), 1e-12);
+  const double r = fresnel_dielectric(std::cos(alpha), 1.0, 1.5), t = std::asin(std::sin(alpha) / 1.5);
+  const double refracted = std::cos(alpha) * std::cos(alpha - t) / std::cos(t);
+  EXPECT_NEAR(first_shading_gain(MaterialKind::Glass, alpha),
+              on_square * (r * (std::cos(2 * alpha) - 1) + (1 - r) * (refracted - 1)), 1e-12);
+  EXPECT_NEAR(first_shading_gain(MaterialKind::Mirror, 0.0), 0.0, 1e-12) << "normals of the face: no adjoint";
+}
+
 }  // namespace
 }  // namespace frustra

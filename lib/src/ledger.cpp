@@ -12,7 +12,7 @@ namespace frustra {
 double LedgerEntry::rel_imbalance() const {
   const double e = sum(emitted);
   if (e == 0.0) return 0.0;
-  return std::abs(e - sum(accounted())) / e;
+  return std::abs(e + sum(shading_gain) - sum(accounted())) / e;
 }
 
 LedgerEntry& LedgerEntry::operator+=(const LedgerEntry& o) {
@@ -23,6 +23,7 @@ LedgerEntry& LedgerEntry::operator+=(const LedgerEntry& o) {
   scattered += o.scattered;
   culled += o.culled;
   truncated += o.truncated;
+  shading_gain += o.shading_gain;
   return *this;
 }
 
@@ -39,12 +40,12 @@ void Ledger::print(std::ostream& os) const {
        << std::scientific << std::setprecision(6) << std::setw(14) << sum(e.emitted)
        << std::setw(14) << sum(e.deposited) << std::setw(14) << sum(e.escaped) << std::setw(14)
        << sum(e.absorbed) << std::setw(14) << sum(e.scattered) << std::setw(14) << sum(e.culled) << std::setw(14) << sum(e.truncated)
-       << std::setw(11) << std::setprecision(2) << e.rel_imbalance() << "\n";
+       << std::setw(14) << sum(e.shading_gain) << std::setw(11) << std::setprecision(2) << e.rel_imbalance() << "\n";
   };
   os << "light ledger (W, summed over bands)\n"
      << "  " << std::left << std::setw(16) << "light" << std::right << std::setw(14) << "emitted"
      << std::setw(14) << "deposited" << std::setw(14) << "escaped" << std::setw(14) << "absorbed"
-     << std::setw(14) << "scattered"     << std::setw(14) << "culled" << std::setw(14) << "truncated" << std::setw(11) << "imbalance"
+     << std::setw(14) << "scattered"     << std::setw(14) << "culled" << std::setw(14) << "truncated" << std::setw(14) << "shading gain" << std::setw(11) << "imbalance"
      << "\n";
   for (const LedgerEntry& e : lights) row(e);
   if (lights.size() > 1) row(total());
@@ -66,6 +67,7 @@ nlohmann::json entry_json(const LedgerEntry& e) {
           {"scattered", spectrum_json(e.scattered)},
           {"culled", spectrum_json(e.culled)},
           {"truncated", spectrum_json(e.truncated)},
+          {"shading_gain", spectrum_json(e.shading_gain)},
           {"rel_imbalance", e.rel_imbalance()}};
 }
 

@@ -61,6 +61,12 @@ Interface interface_at(const Material& material, const Vec3& geometric, const Ve
   return Interface(material, geometric, front, ior);
 }
 
+double shading_adjoint(const Vec3& d, const Vec3& out, const Vec3& shading, const Vec3& geometric) {
+  if (shading == geometric) return 1.0;
+  return std::abs(glm::dot(d, shading) * glm::dot(out, geometric)) /
+         std::abs(glm::dot(out, shading) * glm::dot(d, geometric));
+}
+
 int medium_beyond(int current, int material, const Material& mat, bool front) {
   if (mat.thin_walled) return current;
   return front ? material : -1;

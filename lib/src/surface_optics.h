@@ -76,6 +76,18 @@ Vec3 mirror_normal(const Vec3& d, const Vec3& geometric, const Vec3& shading, bo
 Interface interface_at(const Material& material, const Vec3& geometric, const Vec3& shading, bool front,
                        double ior, const Vec3& d);
 
+// Veach's adjoint correction for shading normals (his thesis, section 5.3):
+// light traced forwards along unit d that leaves along unit `out` about the
+// unit normal `shading` of a surface whose unit geometric normal is
+// `geometric` carries |d.shading| |out.geometric| / (|out.shading| |d.geometric|)
+// times the flux the surface's reflectance or transmittance gives it. With it,
+// light traced from the lights shows what tracing from the eye with the same
+// normals shows (what every renderer does, and frustra's camera pass through
+// glass); without it, the caustics of a smooth mesh differ from theirs by a
+// few percent. Not a conservation of flux: the light pass books what it adds
+// or takes (LedgerEntry::shading_gain). 1 where `shading` is `geometric`.
+double shading_adjoint(const Vec3& d, const Vec3& out, const Vec3& shading, const Vec3& geometric);
+
 // The medium (an index into the scene's materials; -1 for air) that light in
 // `current` is in once refracted through a surface of material `material`
 // arriving on its front or back: a solid's surface is entered through its

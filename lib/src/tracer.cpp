@@ -244,6 +244,8 @@ struct SplitSink {
   void deposit(const Spectrum& f) { out.ledger.deposited += f, ended += sum(f); }
   void cull(const Spectrum& f) { out.ledger.culled += f, ++out.stats.culled, ended += sum(f); }
   void truncate(const Spectrum& f) { out.ledger.truncated += f, ++out.stats.truncated, ended += sum(f); }
+  // Light a shading normal's adjoint added (or, negative, took): more to end.
+  void gain(const Spectrum& f) { out.ledger.shading_gain += f, ended -= sum(f); }
   void spawned(const Beam& child) {
     ++(child.kind == BeamKind::Reflected ? out.stats.reflected : out.stats.refracted);
     if (child.converging) ++out.stats.converging;
@@ -1032,8 +1034,8 @@ class LightPass {
       const Interface glass = glass_at(hit, piece.v[0], beam.apex.p);
       const std::optional<Vec3> t = glass.transmitted(beam.apex.p);
       if (!t) return reflect(hit, piece, Spectrum(1.0), flux, whole, depth, sink);
-      return fresnel_split(hit, piece, glass.reflectance(beam.apex.p), Apex::infinite(glm::normalize(*t)), false,
-                           flux, whole, {}, sink);
+      return fresnel_split(hit, piece, glass.reflectance(beam.apex.p), 1.0, Apex::infinite(glm::normalize(*t)),
+                           false, flux, whole, {}, sink);
     }
     std::vector<Vec3> dirs;
     double r_min = 1.0, r_max = 0.0;
@@ -1075,6 +1077,12 @@ class LightPass {
       const std::optional<Vec3> t = glass.transmitted(dc);
       fit = {fallback_apex(beam, c, t ? *t : dc), false, 0.0};
     }
+    // The refraction about the centroid's shading normal carries its adjoint
+    // (see shading_adjoint), as its Fresnel factor is the centroid's.
+    double adjoint = 1.0;
+    if (hit.smooth())
+      if (const std::optional<Vec3> t = glass.transmitted(dc))
+        adjoint = shading_adjoint(dc, *t, glass.facing(), glm::normalize(hit.tri.normal()));
     // A fitted apex, or one a thin sheet passes on from a parent with true
     // rays: the child carries them on.
     RayAt ray_at;
@@ -1083,7 +1091,7 @@ class LightPass {
         const Vec3 d = hit.incoming(q);
         return glass_at(hit, q, d).transmitted(d);
       };
-    fresnel_split(hit, piece, r, fit.apex, fit.converging, flux, whole, ray_at, sink, reflected);
+    fresnel_split(hit, piece, r, adjoint, fit.apex, fit.converging, flux, whole, ray_at, sink, reflected);
   }
 
   // The apex fitted to a child's true rays `dirs` at the corners `points` of
@@ -1122,16 +1130,16 @@ class LightPass {
                         hit.front, ior, d);
   }
 
-  // Where light along unit d reflects to at q, a point of a smooth triangle:
-  // about the normal its glass interface or its mirror presents there.
-  Vec3 smooth_reflection(const FragmentHit& hit, const Vec3& q, const Vec3& d) const {
-    if (hit.material.kind == MaterialKind::Glass) return frustra::reflect(d, glass_at(hit, q, d).facing());
-    const Vec3 n = mirror_normal(d, glm::normalize(hit.tri.normal()), scene_.shading_normal(hit.triangle, q), hit.front);
-    return frustra::reflect(d, n);
+  // The normal about which light along unit d reflects at q, a point of a
+  // smooth triangle: its glass interface's or its mirror's there.
+  Vec3 reflecting_normal(const FragmentHit& hit, const Vec3& q, const Vec3& d) const {
+    if (hit.material.kind == MaterialKind::Glass) return glass_at(hit, q, d).facing();
+    return mirror_normal(d, glm::normalize(hit.tri.normal()), scene_.shading_normal(hit.triangle, q), hit.front);
   }
 
-  // Reflects r of a glass piece's flux and sends the rest on as a refracted
-  // child from `apex` (`ray_at` gives its true rays, if it has any). The
+  // Reflects r of a glass piece's flux and sends the rest, times the adjoint
+  // of a smooth piece's shading normal, on as a refracted child from `apex`
+  // (`ray_at` gives its true rays, if it has any). The
   // piece is cut for its refraction (see refract); its reflection, which
   // carries the lesser part, is not cut again. On a smooth triangle it is not
   // cut with the refraction either: with `reflected`, the reflected flux is
@@ -1139,13 +1147,18 @@ class LightPass {
   // (its true rays carry its curvature; cut with the refraction, the ball's
   // internal reflections doubled its beams and those of their chains, for no
   // accuracy measured).
-  void fresnel_split(const FragmentHit& hit, const ConvexPolygon& piece, double r, const Apex& apex, bool converging,
-                     const Spectrum& flux, double whole, const RayAt& ray_at, SplitSink& sink,
+  void fresnel_split(const FragmentHit& hit, const ConvexPolygon& piece, double r, double adjoint, const Apex& apex,
+                     bool converging, const Spectrum& flux, double whole, const RayAt& ray_at, SplitSink& sink,
                      Spectrum* reflected = nullptr) {
     if (reflected) *reflected += flux * r;
     else reflect(hit, piece, Spectrum(r), flux, whole, options_.max_fragment_subdivision, sink);
+    Spectrum transmitted = flux * (1.0 - r);
+    if (adjoint != 1.0) {
+      const Spectrum carried = transmitted * adjoint;
+      sink.gain(carried - transmitted);
+      transmitted = carried;
+    }
     // The glass's base colour tints what it transmits; the rest is absorbed.
-    const Spectrum transmitted = flux * (1.0 - r);
     const Spectrum kept = transmitted * hit.material.base_color;
     sink.absorb(transmitted - kept);
     if (!admit(hit.beam, kept, whole, sink)) return;
@@ -1156,7 +1169,7 @@ class LightPass {
   // Sends `factor` of a piece's flux on as the reflection of the beam in the
   // surface of its triangle, or books it as ended. A flat surface reflects the
   // beam exactly, as the mirror image of its apex; a smooth one each ray about
-  // its own normal (smooth_reflection), the child's apex fitted to them.
+  // its own normal (reflecting_normal), the child's apex fitted to them.
   void reflect(const FragmentHit& hit, const ConvexPolygon& piece, const Spectrum& factor, const Spectrum& flux,
                double whole, int depth, SplitSink& sink) const {
     const Beam& beam = hit.beam;
@@ -1183,7 +1196,10 @@ class LightPass {
   void reflect_smooth(const FragmentHit& hit, const ConvexPolygon& piece, const Spectrum& kept, double whole,
                       int depth, SplitSink& sink) const {
     const Beam& beam = hit.beam;
-    auto ray = [&](const Vec3& q) { return smooth_reflection(hit, q, hit.incoming(q)); };
+    auto ray = [&](const Vec3& q) {
+      const Vec3 d = hit.incoming(q);
+      return frustra::reflect(d, reflecting_normal(hit, q, d));
+    };
     std::vector<Vec3> dirs;
     for (const Vec3& q : piece.v) dirs.push_back(ray(q));
     const FittedApex fit = fit_rays(hit, piece.v, dirs);
@@ -1195,8 +1211,12 @@ class LightPass {
       }
       return;
     }
+    // Its centroid's adjoint (see shading_adjoint), as a refraction's.
+    const Vec3 c = piece.centroid(), dc = hit.incoming(c), n = reflecting_normal(hit, c, dc);
+    const Spectrum carried = kept * shading_adjoint(dc, frustra::reflect(dc, n), n, glm::normalize(hit.tri.normal()));
+    sink.gain(carried - kept);
     const RayAt ray_at = [&](const Vec3& q) -> std::optional<Vec3> { return ray(q); };
-    spawn(hit, BeamKind::Reflected, fit.apex, fit.converging, piece, std::nullopt, kept, whole, ray_at, sink);
+    spawn(hit, BeamKind::Reflected, fit.apex, fit.converging, piece, std::nullopt, carried, whole, ray_at, sink);
   }
 
   // Whether a child carrying `kept` may be traced; if not it ends here, booked

@@ -1,6 +1,6 @@
 // The ledger: where every watt of every light went. The light pass books each
 // beam ending under one term, so that for each light and band
-//   emitted = deposited + escaped + absorbed + scattered + culled + truncated
+//   emitted + shading_gain = deposited + escaped + absorbed + scattered + culled + truncated
 // holds to rounding. A mismatch beyond rounding is a bug, and is reported.
 #pragma once
 
@@ -27,9 +27,14 @@ struct FRUSTRA_API LedgerEntry {
   Spectrum scattered{0.0};
   Spectrum culled{0.0};     // beams below the flux threshold
   Spectrum truncated{0.0};  // beams stopped by the depth cap or the beam budget
+  // What smooth mirrors and glass added (negative: took) by the adjoint
+  // correction of their shading normals (surface_optics.h: shading_adjoint),
+  // the one term that is not an ending: 0 in a scene without vertex normals.
+  Spectrum shading_gain{0.0};
 
   Spectrum accounted() const { return deposited + escaped + absorbed + scattered + culled + truncated; }
-  // |emitted - accounted| / emitted, summed over bands (0 when nothing is emitted).
+  // |emitted + shading_gain - accounted| / emitted, summed over bands (0 when
+  // nothing is emitted).
   double rel_imbalance() const;
   LedgerEntry& operator+=(const LedgerEntry& o);
 };
