@@ -16,6 +16,7 @@ OUT_DIR/s2_smooth_mesh.{gltf,exr,json,_mask.png}. Run it with the venv
 bench/vs_mitsuba.sh sets up.
 """
 import argparse
+import contextlib
 import json
 import os
 import subprocess
@@ -29,25 +30,14 @@ SHARED = os.environ.get("FRUSTRA_SHARED", os.path.join(HERE, "..", "..", "shared
 sys.path.insert(0, os.path.join(SHARED, "tools"))
 sys.path.insert(0, HERE)
 import lsde_io  # noqa: E402
-import mitsuba_ref  # noqa: E402
 from sphere_convergence import errors, frustra_options, variant  # noqa: E402
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("frustra")
-    ap.add_argument("out")
-    ap.add_argument("--levels", type=int, default=3, help="icosphere subdivisions (3: 1,280 faces)")
-    ap.add_argument("--spp", type=int, default=20096, help="Mitsuba's total samples per pixel")
-    ap.add_argument("--threads", type=int, default=2)
-    ap.add_argument("--frustra-only", action="store_true", help="keep OUT_DIR's Mitsuba image, render frustra's")
-    own_args, options = frustra_options(sys.argv[1:])
-    args = ap.parse_args(own_args)
-    os.makedirs(args.out, exist_ok=True)
-    gltf = os.path.join(args.out, "s2_smooth_mesh.gltf")
-    faces = variant(os.path.join(SHARED, "refs", "s2_glass_sphere.gltf"), args.levels, True, gltf)
-
-    # Mitsuba's mesh of the sphere with the sphere's normals at its vertices.
+@contextlib.contextmanager
+def smooth_glass_meshes(mitsuba_ref):
+    """Within it, mitsuba_ref builds the glass sphere of the scenes `variant`
+    writes as a mesh with the sphere's normals at its vertices (Mitsuba's
+    shading normals); yields the list of face counts of the meshes so built."""
     mi, dr, _ = mitsuba_ref.init_mitsuba()
     plain_mesh = mitsuba_ref.mitsuba_mesh
     smoothed = []
@@ -70,12 +60,47 @@ def main():
         smoothed.append(len(F))
         return m
 
-    if not args.frustra_only:
-        mitsuba_ref.mitsuba_mesh = smooth_mesh
-        sys.argv = [sys.argv[0], gltf, "--out", args.out, "--spp", str(args.spp)]
-        mitsuba_ref.main()
-        if smoothed != [faces]:
-            sys.exit("smooth_mesh_ref.py: the glass sphere was not found in Mitsuba's scene")
+    mitsuba_ref.mitsuba_mesh = smooth_mesh
+    try:
+        yield smoothed
+    finally:
+        mitsuba_ref.mitsuba_mesh = plain_mesh
+
+
+def render_reference(levels, out, spp):
+    """Writes the smooth-mesh scene and Mitsuba's image of it to OUT/s2_smooth_mesh.*;
+    returns the scene's path and faces."""
+    import mitsuba_ref  # noqa: E402 (the shared tools)
+    gltf = os.path.join(out, "s2_smooth_mesh.gltf")
+    faces = variant(os.path.join(SHARED, "refs", "s2_glass_sphere.gltf"), levels, True, gltf)
+    argv = sys.argv
+    sys.argv = [argv[0], gltf, "--out", out, "--spp", str(spp)]
+    try:
+        with smooth_glass_meshes(mitsuba_ref) as smoothed:
+            mitsuba_ref.main()
+    finally:
+        sys.argv = argv
+    if smoothed != [faces]:
+        sys.exit("smooth_mesh_ref.py: the glass sphere was not found in Mitsuba's scene")
+    return gltf, faces
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("frustra")
+    ap.add_argument("out")
+    ap.add_argument("--levels", type=int, default=3, help="icosphere subdivisions (3: 1,280 faces)")
+    ap.add_argument("--spp", type=int, default=20096, help="Mitsuba's total samples per pixel")
+    ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--frustra-only", action="store_true", help="keep OUT_DIR's Mitsuba image, render frustra's")
+    own_args, options = frustra_options(sys.argv[1:])
+    args = ap.parse_args(own_args)
+    os.makedirs(args.out, exist_ok=True)
+    if args.frustra_only:
+        gltf = os.path.join(args.out, "s2_smooth_mesh.gltf")
+        faces = variant(os.path.join(SHARED, "refs", "s2_glass_sphere.gltf"), args.levels, True, gltf)
+    else:
+        gltf, faces = render_reference(args.levels, args.out, args.spp)
     base = os.path.join(args.out, "s2_smooth_mesh")
     ref = lsde_io.read_exr(base + ".exr")
     mask = lsde_io.read_png_gray(base + "_mask.png") > 127

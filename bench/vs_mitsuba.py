@@ -2,10 +2,15 @@
 """frustra against Mitsuba 3's particle tracer, on the same scene, machine and threads.
 
     bench/vs_mitsuba.py --frustra build/apps/frustra-render --shared ../shared \
-        [--scene s2_glass_sphere --scene s3_mirror_shadow] [--threads 2] [--max-seconds 900]
+        [--scene s2_glass_sphere --scene s3_mirror_shadow --scene s2_smooth_mesh] [--threads 2]
+        [--max-seconds 900]
 
 Run by bench/vs_mitsuba.sh, which sets up the venv. For each scene of
-../shared/refs (320x240, the L S* D E set-up the references were made with):
+../shared/refs (320x240, the L S* D E set-up the references were made with),
+and for s2_smooth_mesh, the glass sphere as a smooth 1,280-face mesh (the
+sphere's normals at its vertices) whose reference Mitsuba renders here first
+(bench/smooth_mesh_ref.py, 20,096 spp, kept in OUT for the next run), cut
+twice (--max-fragment-subdivision 2):
 
 1. frustra renders it (median wall time of 3 runs, load included) and its
    relative RMSE against the reference over the mask is measured (compare.py's
@@ -27,6 +32,7 @@ Run by bench/vs_mitsuba.sh, which sets up the venv. For each scene of
 Prints a Markdown table and writes OUT/vs_mitsuba.json.
 """
 import argparse
+import contextlib
 import json
 import math
 import os
@@ -45,7 +51,10 @@ FRUSTRA_CONFIGS = [
     ("defaults", []),
     ("L S* D E", ["--camera-paths", "direct"]),
 ]
-SCENES = ["s2_glass_sphere", "s3_mirror_shadow"]
+SCENES = ["s2_glass_sphere", "s3_mirror_shadow", "s2_smooth_mesh"]
+# Scenes made here, not read from ../shared/refs: their options for frustra.
+GENERATED = {"s2_smooth_mesh": ["--max-fragment-subdivision", "2"]}
+SMOOTH_REFERENCE_SPP = 20096
 
 
 # Passes use seeds from here: far from the ones the references were made with
@@ -140,6 +149,8 @@ def main():
     sys.path.insert(0, os.path.join(args.shared, "tools"))
     import compare  # noqa: E402 (the shared tools)
     import mitsuba_ref  # noqa: E402
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import smooth_mesh_ref  # noqa: E402
     os.makedirs(args.out, exist_ok=True)
 
     def log(msg):
@@ -147,16 +158,22 @@ def main():
 
     results = []
     for name in scenes:
-        gltf = os.path.join(refs, name + ".gltf")
-        for path in (gltf, os.path.join(refs, name + ".exr"), os.path.join(refs, name + ".json")):
+        generated = name in GENERATED
+        where = args.out if generated else refs
+        gltf = os.path.join(where, name + ".gltf")
+        if generated and not all(os.path.exists(os.path.join(where, name + ext)) for ext in (".exr", ".json", "_mask.png")):
+            log("%s: Mitsuba renders its reference (%d spp)" % (name, SMOOTH_REFERENCE_SPP))
+            smooth_mesh_ref.render_reference(3, where, SMOOTH_REFERENCE_SPP)
+        for path in (gltf, os.path.join(where, name + ".exr"), os.path.join(where, name + ".json")):
             if not os.path.exists(path):
                 sys.exit("vs_mitsuba.py: error: %s: no such file" % path)
-        ref = compare.read_exr(os.path.join(refs, name + ".exr"))
-        mask = compare.read_mask(os.path.join(refs, name + "_mask.png"))
-        with open(os.path.join(refs, name + ".json")) as f:
+        ref = compare.read_exr(os.path.join(where, name + ".exr"))
+        mask = compare.read_mask(os.path.join(where, name + "_mask.png"))
+        with open(os.path.join(where, name + ".json")) as f:
             sigma_ref = json.load(f)["est_noise_rel_rmse"]
         runs = []
         for k, (config, extra) in enumerate(FRUSTRA_CONFIGS):
+            extra = extra + GENERATED.get(name, [])
             out = os.path.join(args.out, "%s_frustra_%d.exr" % (name, k))
             log("%s: frustra (%s) %s" % (name, config, " ".join(extra)))
             t_f, cmd = run_frustra(args.frustra, gltf, out, args.threads, extra)
@@ -170,8 +187,9 @@ def main():
         targets = [e_f for _, _, _, e_f in runs]
         if any(e_f <= at_noise for e_f in targets):
             targets.append(at_noise)
-        m = run_mitsuba(mitsuba_ref, gltf, ref, mask, sigma_ref, targets, args.threads,
-                        args.pass_spp, args.max_seconds, log)
+        with smooth_mesh_ref.smooth_glass_meshes(mitsuba_ref) if generated else contextlib.nullcontext():
+            m = run_mitsuba(mitsuba_ref, gltf, ref, mask, sigma_ref, targets, args.threads,
+                            args.pass_spp, args.max_seconds, log)
         noise = m["reached"][len(runs)] if len(targets) > len(runs) else None
         for k, (config, cmd, t_f, e_f) in enumerate(runs):
             same = m["reached"][k]

@@ -1,15 +1,17 @@
 #!/usr/bin/env bash
 # frustra against Mitsuba 3's particle tracer on the shared reference scenes
-# (glass_sphere, mirror_shadow): same scene, machine and threads; prints both
-# times to the same error and their ratio (see bench/vs_mitsuba.py).
+# (glass_sphere, mirror_shadow) and on the glass sphere as a smooth 1,280-face
+# mesh: same scene, machine and threads; prints both times to the same error
+# and their ratio (see bench/vs_mitsuba.py).
 #
 #   bench/vs_mitsuba.sh [--threads N] [--max-seconds S] [--scene NAME ...]
 #
 # Installs what it needs: the build's packages, python3-venv and libllvm19
 # (Dr.Jit's LLVM back end) with apt-get, and Mitsuba 3.9.1 from PyPI into a venv
 # (FRUSTRA_MITSUBA_VENV, default build/mitsuba-venv). The shared directory is
-# FRUSTRA_SHARED (default ../shared, beside the checkout). Takes about half an
-# hour on 2 cores: Mitsuba's part is the long one.
+# FRUSTRA_SHARED (default ../shared, beside the checkout). Takes about 45
+# minutes on 2 cores: Mitsuba's part is the long one (the smooth mesh's
+# reference, 20,096 spp, is rendered first and kept in out/vs_mitsuba).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 shared=${FRUSTRA_SHARED:-../shared}

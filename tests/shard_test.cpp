@@ -7,9 +7,11 @@
 #include "frustra/tracer.h"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
 #include <string>
 
 namespace frustra {
@@ -82,6 +84,39 @@ TEST(Shards, GnuParallelShardsMergeToTheWhole) {
   for (std::size_t i = 0; i < whole.pixels.size(); ++i)
     for (int c = 0; c < 3; ++c)
       ASSERT_LE(std::abs(merged.pixels[i][c] - whole.pixels[i][c]), 1e-6 * std::abs(whole.pixels[i][c]) + 1e-30) << i;
+}
+
+// frustra-merge sums the shading gain of the ledgers that book one (smooth
+// mirrors and glass) and reads a ledger written before it was booked as 0;
+// the merged balance counts it.
+TEST(Shards, MergeSumsTheShadingGain) {
+  const std::string dir = ::testing::TempDir() + "frustra_merge_gain_";
+  write_exr(dir + "a.exr", Film(2, 2));
+  write_exr(dir + "b.exr", Film(2, 2));
+  auto spectrum = [](double v) { return nlohmann::json{{"r", v}, {"g", v}, {"b", v}, {"sum", 3 * v}}; };
+  auto entry = [&](double emitted, double deposited, double gain, bool has_gain) {
+    nlohmann::json e{{"light", "light0"}, {"emitted", spectrum(emitted)}, {"deposited", spectrum(deposited)}};
+    for (const char* term : {"escaped", "absorbed", "scattered", "culled", "truncated"}) e[term] = spectrum(0.0);
+    if (has_gain) e["shading_gain"] = spectrum(gain);
+    return e;
+  };
+  auto ledger = [&](const std::string& path, double emitted, double deposited, double gain, bool has_gain) {
+    const nlohmann::json e = entry(emitted, deposited, gain, has_gain);
+    std::ofstream(path) << nlohmann::json{{"total", e}, {"lights", nlohmann::json::array({e})}}.dump();
+  };
+  ledger(dir + "a.json", 1.0, 1.0 - 0.02, -0.02, true);  // a smooth shard: its mirrors took 2%
+  ledger(dir + "b.json", 1.0, 1.0, 0.0, false);          // a ledger from before the shading gain
+  ASSERT_EQ(std::system((std::string(FRUSTRA_MERGE_BIN) + " " + dir + "a.exr " + dir + "b.exr -o " + dir +
+                         "merged.exr --ledgers " + dir + "a.json " + dir + "b.json --ledger-json " + dir + "merged.json")
+                            .c_str()),
+            0);
+  nlohmann::json merged;
+  std::ifstream(dir + "merged.json") >> merged;
+  for (const nlohmann::json& e : {merged["total"], merged["lights"][0]}) {
+    EXPECT_DOUBLE_EQ(e["shading_gain"]["sum"].get<double>(), -0.06);
+    EXPECT_DOUBLE_EQ(e["emitted"]["sum"].get<double>(), 6.0);
+    EXPECT_LT(e["rel_imbalance"].get<double>(), 1e-15);
+  }
 }
 
 }  // namespace

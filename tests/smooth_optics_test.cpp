@@ -6,6 +6,7 @@
 #include "frustra/gltf_loader.h"
 #include "frustra/renderer.h"
 #include "frustra/tracer.h"
+#include "support/reference.h"
 #include "support/scene_builder.h"
 #include "surface_optics.h"
 
@@ -574,6 +575,27 @@ TEST(SmoothOptics, ShadingNormalsCarryTheirAdjoint) {
   EXPECT_NEAR(first_shading_gain(MaterialKind::Glass, alpha),
               on_square * (r * (std::cos(2 * alpha) - 1) + (1 - r) * (refracted - 1)), 1e-12);
   EXPECT_NEAR(first_shading_gain(MaterialKind::Mirror, 0.0), 0.0, 1e-12) << "normals of the face: no adjoint";
+}
+
+// The smooth glass ball (the shared s2 scene's sphere as a 1,280-face mesh
+// with the sphere's normals at its vertices, data/refs/s2_smooth_mesh.*)
+// against Mitsuba 3's particle tracer rendering that mesh with those normals
+// (bench/smooth_mesh_ref.py, 20,096 spp, own noise 2.56%): cut twice, within
+// 1.5 times that noise, with the view through the ball and without it
+// (measured 3.26% and 3.17%, bias -0.05%). Without the shading normals'
+// adjoint both were 4.2% and 4.1%, however finely cut.
+TEST(SmoothOptics, SmoothBallAgainstMitsubasImageOfTheMesh) {
+  TraceOptions o;
+  o.max_fragment_subdivision = 2;
+  const auto run = testing::render_against_reference("s2_smooth_mesh", {}, o);
+  const double noise = 0.02557;
+  testing::print_difference("smooth mesh", run.difference, noise);
+  testing::print_difference("smooth mesh, L S* D E", run.direct_paths, noise);
+  EXPECT_LE(run.transport.ledger.total().rel_imbalance(), 1e-12);
+  EXPECT_LE(run.difference.rel_rmse, 1.5 * noise);
+  EXPECT_LE(run.direct_paths.rel_rmse, 1.5 * noise);
+  EXPECT_LE(std::abs(run.difference.rel_bias), 0.005);
+  EXPECT_LE(std::abs(run.direct_paths.rel_bias), 0.005);
 }
 
 }  // namespace
