@@ -10,18 +10,21 @@
 
 #include <cstdint>
 #include <iostream>
+#include <string>
+#include <vector>
 
 int main(int argc, char** argv) {
   CLI::App cli{"frustra-fuzzgen: write a glTF 2.0 scene built to be degenerate (geometry on a coarse\n"
                "grid: coplanar and coincident triangles, shared edges, T-junctions, lights in the\n"
-               "planes of walls, mirror boxes, glass resting on floors). Its light intensities are\n"
-               "radiometric: render it with --light-units radiometric."};
+               "planes of walls, mirror boxes, glass resting on floors, smooth normals leaning into\n"
+               "their triangles' planes). Its light intensities are radiometric: render it with\n"
+               "--light-units radiometric."};
   std::uint64_t seed = 0;
   std::string kind_name = "soup", out;
+  std::vector<std::string> kinds;
+  for (const frustra::DegenerateKind k : frustra::kAllDegenerateKinds) kinds.push_back(frustra::to_string(k));
   cli.add_option("--seed", seed, "the scene's seed")->required();
-  cli.add_option("--kind", kind_name, "soup, tiles, mirrors, glass or scales")
-      ->check(CLI::IsMember({"soup", "tiles", "mirrors", "glass", "scales"}))
-      ->capture_default_str();
+  cli.add_option("--kind", kind_name, "the kind of degeneracy")->check(CLI::IsMember(kinds))->capture_default_str();
   cli.add_option("-o,--output", out, "the .gltf to write")->required();
   if (const auto status = frustra::app::parse_command_line(cli, argc, argv)) return *status;
   try {

@@ -542,17 +542,16 @@ TEST(SmoothOptics, FootprintsShowTheFluxTheyDeposit) {
 // reflects so its Fresnel share and refracts the rest by angle t (sin alpha =
 // n sin t), carrying cos alpha cos(alpha - t) / cos t of it. The ledger books
 // what the adjoint adds or takes, and balances.
-double first_shading_gain(MaterialKind kind, double alpha) {
+double first_shading_gain(MaterialKind kind, const Vec3& leaning, const Vec3& sun = {0, -1, 0}) {
   Scene s;
   const int material = kind == MaterialKind::Glass ? solid_glass(s, 1.5) : add_material(s, Spectrum(1.0), kind);
   testing::add_quad(s, {-1, 0, -1}, {-1, 0, 1}, {1, 0, 1}, {1, 0, -1}, material);
-  const Vec3 leaning(std::sin(alpha), std::cos(alpha), 0.0);
   for (Triangle& t : s.triangles) {
     EXPECT_GT(t.normal().y, 0.0);
     t.shading = int(s.vertex_normals.size());
     s.vertex_normals.push_back({leaning, leaning, leaning});
   }
-  add_directional_light(s, {0, -1, 0}, Spectrum(1.0));
+  add_directional_light(s, sun, Spectrum(1.0));
   s.finalise();
   std::mutex lock;
   double gain = 0.0;
@@ -569,12 +568,29 @@ double first_shading_gain(MaterialKind kind, double alpha) {
 
 TEST(SmoothOptics, ShadingNormalsCarryTheirAdjoint) {
   const double alpha = 0.2, on_square = 3 * 4.0;  // W: three bands of irradiance 1 on 4 m^2
-  EXPECT_NEAR(first_shading_gain(MaterialKind::Mirror, alpha), on_square * (std::cos(2 * alpha) - 1), 1e-12);
+  const Vec3 leaning(std::sin(alpha), std::cos(alpha), 0.0);
+  EXPECT_NEAR(first_shading_gain(MaterialKind::Mirror, leaning), on_square * (std::cos(2 * alpha) - 1), 1e-12);
   const double r = fresnel_dielectric(std::cos(alpha), 1.0, 1.5), t = std::asin(std::sin(alpha) / 1.5);
   const double refracted = std::cos(alpha) * std::cos(alpha - t) / std::cos(t);
-  EXPECT_NEAR(first_shading_gain(MaterialKind::Glass, alpha),
+  EXPECT_NEAR(first_shading_gain(MaterialKind::Glass, leaning),
               on_square * (r * (std::cos(2 * alpha) - 1) + (1 - r) * (refracted - 1)), 1e-12);
-  EXPECT_NEAR(first_shading_gain(MaterialKind::Mirror, 0.0), 0.0, 1e-12) << "normals of the face: no adjoint";
+  EXPECT_NEAR(first_shading_gain(MaterialKind::Mirror, {0, 1, 0}), 0.0, 1e-12) << "normals of the face: no adjoint";
+  // Light along the surface, which carries no flux: no correction, and no infinity.
+  EXPECT_EQ(shading_adjoint({1, 0, 0}, {1, 0, 0}, {std::sin(alpha), std::cos(alpha), 0}, {0, 1, 0}), 1.0);
+}
+
+// Normals leaning all but into their triangle's plane: the square's mirror
+// under a sun that grazes it (its rays 1e-5 rad below the plane) reflects
+// about a normal 1e-3 rad above the plane, back up at 2e-3 rad: its adjoint
+// would be about 200, and the path's stops at kShadingAdjointLimit, so the first
+// split gains (limit - 1) times the light on the mirror. With the culling
+// judged without the adjoint, the tree is what it is without one.
+TEST(SmoothOptics, ShadingAdjointsAreBounded) {
+  const double grazing = 1e-5, lean = 1e-3;
+  const Vec3 sun = glm::normalize(Vec3(-1.0, -std::tan(grazing), 0.0));
+  const double on_mirror = 3 * 4.0 * std::sin(grazing);
+  EXPECT_NEAR(first_shading_gain(MaterialKind::Mirror, glm::normalize(Vec3(1.0, std::tan(lean), 0.0)), sun),
+              (kShadingAdjointLimit - 1) * on_mirror, 1e-9 * on_mirror);
 }
 
 // The smooth glass ball (the shared s2 scene's sphere as a 1,280-face mesh

@@ -25,6 +25,7 @@ const char* to_string(DegenerateKind kind) {
     case DegenerateKind::Mirrors: return "mirrors";
     case DegenerateKind::Glass: return "glass";
     case DegenerateKind::Scales: return "scales";
+    case DegenerateKind::Smooth: return "smooth";
   }
   return "?";
 }
@@ -103,12 +104,22 @@ std::string base64(const std::string& bytes) {
 }
 
 // Collects triangles per material and lights, and writes them as glTF: one
-// non-indexed primitive per material, float32 positions (the grids used here
-// are exact in float).
+// non-indexed primitive per material, and one more per material for the
+// triangles given vertex normals; float32 positions (the grids used here are
+// exact in float).
 class Builder {
  public:
   void tri(const Vec3& a, const Vec3& b, const Vec3& c, int mat) {
     for (const Vec3& p : {a, b, c}) positions_[mat].insert(positions_[mat].end(), {float(p.x), float(p.y), float(p.z)});
+  }
+  // A triangle with the normals na, nb, nc at its vertices (any length: written unit).
+  void smooth_tri(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& na, const Vec3& nb, const Vec3& nc,
+                  int mat) {
+    for (const Vec3& p : {a, b, c}) smooth_[mat].insert(smooth_[mat].end(), {float(p.x), float(p.y), float(p.z)});
+    for (Vec3 n : {na, nb, nc}) {
+      n = glm::normalize(n);
+      smooth_normals_[mat].insert(smooth_normals_[mat].end(), {float(n.x), float(n.y), float(n.z)});
+    }
   }
   // a, b, c, d counter-clockwise seen from the front.
   void quad(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, int mat) {
@@ -149,9 +160,8 @@ class Builder {
     json materials = json::array();
     std::string bin;
     json primitives = json::array(), accessors = json::array(), views = json::array();
-    for (int m = 0; m < kMatCount; ++m) {
-      const std::vector<float>& p = positions_[m];
-      if (p.empty()) continue;
+    // A float VEC3 accessor of `p`, with its bounds (which POSITION needs).
+    auto vec3s = [&](const std::vector<float>& p) {
       std::array<float, 3> lo{p[0], p[1], p[2]}, hi = lo;
       for (std::size_t i = 0; i < p.size(); ++i) {
         lo[i % 3] = std::min(lo[i % 3], p[i]);
@@ -161,10 +171,18 @@ class Builder {
       bin.append(reinterpret_cast<const char*>(p.data()), p.size() * 4);
       accessors.push_back({{"bufferView", views.size() - 1}, {"componentType", 5126}, {"count", p.size() / 3},
                            {"type", "VEC3"}, {"min", lo}, {"max", hi}});
+      return accessors.size() - 1;
+    };
+    for (int m = 0; m < kMatCount; ++m) {
+      if (positions_[m].empty() && smooth_[m].empty()) continue;
       materials.push_back(all[std::size_t(m)]);
-      primitives.push_back({{"attributes", {{"POSITION", accessors.size() - 1}}},
-                            {"material", materials.size() - 1},
-                            {"mode", 4}});
+      if (!positions_[m].empty())
+        primitives.push_back(
+            {{"attributes", {{"POSITION", vec3s(positions_[m])}}}, {"material", materials.size() - 1}, {"mode", 4}});
+      if (!smooth_[m].empty())
+        primitives.push_back({{"attributes", {{"POSITION", vec3s(smooth_[m])}, {"NORMAL", vec3s(smooth_normals_[m])}}},
+                              {"material", materials.size() - 1},
+                              {"mode", 4}});
     }
     json nodes = json::array();
     json scene_nodes = json::array();
@@ -208,7 +226,7 @@ class Builder {
   };
   void add_light(json light, const Vec3& at, const Vec3& dir) { lights_.push_back({std::move(light), at, dir}); }
 
-  std::array<std::vector<float>, kMatCount> positions_;
+  std::array<std::vector<float>, kMatCount> positions_, smooth_, smooth_normals_;
   std::vector<LightNode> lights_;
   Vec3 eye_{0.0, 3.0, 7.0}, target_{0.0};
 };
@@ -348,6 +366,48 @@ void scales(Builder& b, Choices& c) {
   grid_light(b, c, light);
 }
 
+void smooth(Builder& b, Choices& c) {
+  b.quad({-3, 0, -3}, {-3, 0, 3}, {3, 0, 3}, {3, 0, -3}, kDiffuse);
+  const int specular[] = {kMirror, kMirrorTwoSided, kSolidGlass, kThinGlass};
+  // A normal for a vertex of a triangle whose face normal is `face`: the
+  // face's, a lean towards a grid direction, one all but in the triangle's
+  // plane, or one in or past it (which the loader leaves flat, with a warning).
+  auto lean = [&](const Vec3& face) {
+    const double tilt[] = {0.0, 0.25, 1.0, 1e3, 1e7, -1.0};
+    const Vec3 n = glm::normalize(face) + grid_direction(c) * tilt[c.below(6)];
+    return glm::length(n) > 0.5 ? n : -face;  // the grid direction undid the face's: one facing away
+  };
+  // An octahedron on the grid (one solid, or a mirror), its vertex normals
+  // the directions from its centre (a coarse smooth ball), or leaning.
+  for (int n = 1 + c.below(2); n > 0; --n) {
+    const Vec3 o(grid(c), 0.5 * (1 + c.below(3)), grid(c));
+    const double r = 0.5 * (1 + c.below(2));
+    const int mat = specular[c.below(4)];
+    const bool round = c.coin();
+    const Vec3 axes[6] = {{r, 0, 0}, {-r, 0, 0}, {0, r, 0}, {0, -r, 0}, {0, 0, r}, {0, 0, -r}};
+    for (int x : {0, 1})
+      for (int y : {2, 3})
+        for (int z : {4, 5}) {
+          Vec3 p = o + axes[x], q = o + axes[y], s = o + axes[z];
+          if (glm::dot(glm::cross(q - p, s - p), p - o) < 0.0) std::swap(q, s);
+          const Vec3 face = glm::cross(q - p, s - p);
+          if (round) b.smooth_tri(p, q, s, p - o, q - o, s - o, mat);
+          else b.smooth_tri(p, q, s, lean(face), lean(face), lean(face), mat);
+        }
+  }
+  // A smooth square standing on the floor or lying in its plane.
+  const Vec3 a(grid(c), 0.0, grid(c));
+  const Vec3 u = c.coin() ? Vec3(1, 0, 0) : Vec3(0, 0, 1), v = c.coin() ? Vec3(0, 1, 0) : Vec3(0, 0, 1) - u;
+  if (glm::length(glm::cross(u, v)) > 0.0) {
+    const Vec3 face = glm::cross(u, v);
+    const int mat = specular[c.below(4)];
+    b.smooth_tri(a, a + u, a + u + v, lean(face), lean(face), lean(face), mat);
+    b.smooth_tri(a, a + u + v, a + v, lean(face), lean(face), lean(face), mat);
+  }
+  // The light above, or in the square's plane.
+  grid_light(b, c, c.coin() ? Vec3(grid(c), 0.5 * (2 + c.below(6)), grid(c)) : a + u * 0.5 * double(c.below(3)));
+}
+
 }  // namespace
 
 std::string generate_degenerate_gltf(DegenerateKind kind, Choices& choices) {
@@ -359,6 +419,7 @@ std::string generate_degenerate_gltf(DegenerateKind kind, Choices& choices) {
     case DegenerateKind::Mirrors: mirrors(b, choices); break;
     case DegenerateKind::Glass: glass(b, choices); break;
     case DegenerateKind::Scales: scales(b, choices); break;
+    case DegenerateKind::Smooth: smooth(b, choices); break;
   }
   return b.gltf(std::string(to_string(kind)) + " scene");
 }

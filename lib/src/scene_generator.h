@@ -1,8 +1,8 @@
 // Degenerate scenes on purpose: valid glTF 2.0 files whose geometry sits on a
 // coarse grid, so that what is rare in real scenes (coplanar and coincident
 // triangles, shared edges and T-junctions, a light in the plane of a wall or on
-// a surface, mirrors facing each other, glass resting on a floor) is the common
-// case. frustra-fuzzgen writes them, the fuzz targets build them from their
+// a surface, mirrors facing each other, glass resting on a floor, vertex
+// normals leaning all but into their triangle's plane) is the common case. frustra-fuzzgen writes them, the fuzz targets build them from their
 // bytes, and bench/robustness runs them under each kernel.
 //
 // A scene is a function of a sequence of choices (Choices): a seeded generator
@@ -56,13 +56,14 @@ enum class DegenerateKind {
   Mirrors,  // a box of facing and corner mirrors (loops) around a light
   Glass,    // glass boxes resting on a floor, nested and sharing faces
   Scales,   // coordinates from 1e-6 to 1e6 in one scene
+  Smooth,   // smooth mirrors and glass: vertex normals that lean, to their triangle's plane and past it
 };
-inline constexpr DegenerateKind kAllDegenerateKinds[] = {DegenerateKind::Soup, DegenerateKind::Tiles,
+inline constexpr DegenerateKind kAllDegenerateKinds[] = {DegenerateKind::Soup,   DegenerateKind::Tiles,
                                                           DegenerateKind::Mirrors, DegenerateKind::Glass,
-                                                          DegenerateKind::Scales};
+                                                          DegenerateKind::Scales, DegenerateKind::Smooth};
 
 const char* to_string(DegenerateKind kind);
-// "soup", "tiles", "mirrors", "glass" or "scales".
+// "soup", "tiles", "mirrors", "glass", "scales" or "smooth".
 std::optional<DegenerateKind> parse_degenerate_kind(std::string_view name);
 
 // A self-contained .gltf (JSON, buffer embedded as a data URI) with one camera,

@@ -62,9 +62,10 @@ Interface interface_at(const Material& material, const Vec3& geometric, const Ve
 }
 
 double shading_adjoint(const Vec3& d, const Vec3& out, const Vec3& shading, const Vec3& geometric) {
-  if (shading == geometric) return 1.0;
-  return std::abs(glm::dot(d, shading) * glm::dot(out, geometric)) /
-         std::abs(glm::dot(out, shading) * glm::dot(d, geometric));
+  const double across = std::abs(glm::dot(out, shading) * glm::dot(d, geometric));
+  // Light along the surface carries no flux to correct (a light in its plane).
+  if (shading == geometric || !(across > 0.0)) return 1.0;
+  return std::abs(glm::dot(d, shading) * glm::dot(out, geometric)) / across;
 }
 
 int medium_beyond(int current, int material, const Material& mat, bool front) {

@@ -85,7 +85,8 @@ Interface interface_at(const Material& material, const Vec3& geometric, const Ve
 // normals shows (what every renderer does, and frustra's camera pass through
 // glass); without it, the caustics of a smooth mesh differ from theirs by a
 // few percent. Not a conservation of flux: the light pass books what it adds
-// or takes (LedgerEntry::shading_gain). 1 where `shading` is `geometric`.
+// or takes (LedgerEntry::shading_gain). 1 where `shading` is `geometric`, and
+// where d runs along the surface or `out` square to `shading` (no flux).
 double shading_adjoint(const Vec3& d, const Vec3& out, const Vec3& shading, const Vec3& geometric);
 
 // The medium (an index into the scene's materials; -1 for air) that light in

@@ -1082,7 +1082,7 @@ class LightPass {
     double adjoint = 1.0;
     if (hit.smooth())
       if (const std::optional<Vec3> t = glass.transmitted(dc))
-        adjoint = shading_adjoint(dc, *t, glass.facing(), glm::normalize(hit.tri.normal()));
+        adjoint = bounded_adjoint(beam, shading_adjoint(dc, *t, glass.facing(), glm::normalize(hit.tri.normal())));
     // A fitted apex, or one a thin sheet passes on from a parent with true
     // rays: the child carries them on.
     RayAt ray_at;
@@ -1152,18 +1152,18 @@ class LightPass {
                      Spectrum* reflected = nullptr) {
     if (reflected) *reflected += flux * r;
     else reflect(hit, piece, Spectrum(r), flux, whole, options_.max_fragment_subdivision, sink);
-    Spectrum transmitted = flux * (1.0 - r);
-    if (adjoint != 1.0) {
-      const Spectrum carried = transmitted * adjoint;
-      sink.gain(carried - transmitted);
-      transmitted = carried;
-    }
     // The glass's base colour tints what it transmits; the rest is absorbed.
+    const Spectrum transmitted = flux * (1.0 - r);
     const Spectrum kept = transmitted * hit.material.base_color;
     sink.absorb(transmitted - kept);
     if (!admit(hit.beam, kept, whole, sink)) return;
+    Spectrum carried = kept;
+    if (adjoint != 1.0) {
+      carried = kept * adjoint;
+      sink.gain(carried - kept);
+    }
     // Uniform over the child by construction: its flux over its measure.
-    spawn(hit, BeamKind::Refracted, apex, converging, piece, std::nullopt, kept, whole, ray_at, sink);
+    spawn(hit, BeamKind::Refracted, apex, converging, piece, std::nullopt, carried, whole, ray_at, sink, adjoint);
   }
 
   // Sends `factor` of a piece's flux on as the reflection of the beam in the
@@ -1213,10 +1213,22 @@ class LightPass {
     }
     // Its centroid's adjoint (see shading_adjoint), as a refraction's.
     const Vec3 c = piece.centroid(), dc = hit.incoming(c), n = reflecting_normal(hit, c, dc);
-    const Spectrum carried = kept * shading_adjoint(dc, frustra::reflect(dc, n), n, glm::normalize(hit.tri.normal()));
+    const double adjoint =
+        bounded_adjoint(beam, shading_adjoint(dc, frustra::reflect(dc, n), n, glm::normalize(hit.tri.normal())));
+    const Spectrum carried = kept * adjoint;
     sink.gain(carried - kept);
     const RayAt ray_at = [&](const Vec3& q) -> std::optional<Vec3> { return ray(q); };
-    spawn(hit, BeamKind::Reflected, fit.apex, fit.converging, piece, std::nullopt, carried, whole, ray_at, sink);
+    spawn(hit, BeamKind::Reflected, fit.apex, fit.converging, piece, std::nullopt, carried, whole, ray_at, sink,
+          adjoint);
+  }
+
+  // The factor a child's flux takes for the adjoint `a` of the shading normal
+  // it leaves by (shading_adjoint): `a`, unless the product of its path's
+  // adjoints would pass kShadingAdjointLimit either way, where the path's
+  // stops at the limit.
+  static double bounded_adjoint(const Beam& parent, double a) {
+    const double path = std::clamp(parent.adjoint * a, 1.0 / kShadingAdjointLimit, kShadingAdjointLimit);
+    return path / parent.adjoint;
   }
 
   // Whether a child carrying `kept` may be traced; if not it ends here, booked
@@ -1228,10 +1240,12 @@ class LightPass {
   // fragment of that beam would be. Cutting for accuracy must not cull light.
   // Cuts are undone one generation down, no further: undoing every cut up the
   // tree lets chains of total internal reflection (which lose no flux) run to
-  // the depth cap, 30 times the beams on the glass sphere.
+  // the depth cap, 30 times the beams on the glass sphere. The flux is judged
+  // without the adjoints of the shading normals it met (Beam::adjoint); that of
+  // the surface it leaves is applied once it is admitted.
   bool admit(const Beam& parent, const Spectrum& kept, double whole, SplitSink& sink) const {
     if (magnitude(kept) == 0.0 ||
-        magnitude(kept) < parent.share * whole * options_.min_flux * light_flux_[parent.light]) {
+        magnitude(kept) < parent.share * whole * parent.adjoint * options_.min_flux * light_flux_[parent.light]) {
       sink.cull(kept);
       return false;
     }
@@ -1248,13 +1262,14 @@ class LightPass {
   // side when transmitted, carrying the flux `kept`, which is the fraction
   // `whole` of what its uncut fragment would send on (see admit). A section
   // degenerate as seen from the new apex spawns nothing: what it would carry is
-  // booked as culled.
+  // booked as culled. `adjoint` is the surface's shading adjoint in `kept`.
   void spawn(const FragmentHit& hit, BeamKind kind, const Apex& apex, bool converging, ConvexPolygon section,
              const std::optional<Vec3>& axis, const Spectrum& kept, double whole, const RayAt& ray_at,
-             SplitSink& sink) const {
-    adopt(make_child(hit, kind, apex, converging, std::move(section), axis, kept, whole, ray_at,
-                     sink.out.stats.inside_out),
-          kept, sink);
+             SplitSink& sink, double adjoint = 1.0) const {
+    std::optional<Beam> child = make_child(hit, kind, apex, converging, std::move(section), axis, kept, whole, ray_at,
+                                           sink.out.stats.inside_out);
+    if (child) child->adjoint *= adjoint;
+    adopt(std::move(child), kept, sink);
   }
 
   // A child to trace, or, when none could be made, its flux `kept` culled.
@@ -1321,6 +1336,7 @@ class LightPass {
     // A piece cut for accuracy (or a band) is judged as part of what the
     // uncut fragment would have spawned (see admit).
     child.share = whole;
+    child.adjoint = parent.adjoint;
     child.generation = parent.generation + 1;
     child.kind = kind;
     return child;

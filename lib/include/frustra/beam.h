@@ -92,6 +92,13 @@ struct FRUSTRA_API Beam {
   // judges its fragments as parts of that uncut beam, since such cuts must not
   // cull light.
   double share = 1.0;
+  // The product of the adjoints of the shading normals its light met on its
+  // way from the light (shading_adjoint): its flux over the flux it would
+  // carry without them. The flux threshold judges the flux without them, so
+  // that the correction neither keeps light alive that would have been culled
+  // nor lets a chain of gains (normals leaning all but into their triangle's
+  // plane) run to the depth cap, fragmenting at every bounce.
+  double adjoint = 1.0;
   // How many beams this one and all it spawns may split (TraceOptions::
   // max_beams): its light's budget, handed down the tree by flux. Infinite
   // without a budget.

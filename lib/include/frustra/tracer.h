@@ -91,6 +91,15 @@ struct FRUSTRA_API SplitEvent {
   PredicateStats predicates;        // the predicate calls of the split, and its exact fallbacks
 };
 
+// The most the adjoints of shading normals (shading_adjoint) may multiply, or
+// divide, the flux of a path of light: a bound, not an accuracy. Along a
+// smooth mesh that stands for a smooth surface a path's adjoints stay near 1
+// where it carries light (the 1,280-face glass ball: 12% of them beyond 0.8-1.2,
+// at grazing incidence); normals that lean all but into their triangle's plane,
+// or a degenerate beam whose rays run along the surface, drive one towards
+// infinity, and the light pass would make light from nothing.
+inline constexpr double kShadingAdjointLimit = 10.0;
+
 // Bands for a scene when none are asked for: kDefaultSpectralBands spectral
 // bands (12.5 nm each, fine enough that a prism's spectrum shows little
 // banding) when some glass is dispersive, the three rgb bands otherwise.
