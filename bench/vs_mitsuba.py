@@ -9,8 +9,8 @@ Run by bench/vs_mitsuba.sh, which sets up the venv. For each scene of
 ../shared/refs (320x240, the L S* D E set-up the references were made with),
 and for s2_smooth_mesh, the glass sphere as a smooth 1,280-face mesh (the
 sphere's normals at its vertices) whose reference Mitsuba renders here first
-(bench/smooth_mesh_ref.py, 20,096 spp, kept in OUT for the next run), cut
-twice (--max-fragment-subdivision 2):
+(bench/smooth_mesh_ref.py, 20,096 spp, kept in OUT for the next run), with the
+option sets GENERATED gives it:
 
 1. frustra renders it (median wall time of 3 runs, load included) and its
    relative RMSE against the reference over the mask is measured (compare.py's
@@ -52,8 +52,12 @@ FRUSTRA_CONFIGS = [
     ("L S* D E", ["--camera-paths", "direct"]),
 ]
 SCENES = ["s2_glass_sphere", "s3_mirror_shadow", "s2_smooth_mesh"]
-# Scenes made here, not read from ../shared/refs: their options for frustra.
-GENERATED = {"s2_smooth_mesh": ["--max-fragment-subdivision", "2"]}
+# Scenes made here, not read from ../shared/refs, and the option sets frustra
+# runs them with (each with each of FRUSTRA_CONFIGS): the smooth ball cut
+# twice, and cut twice with ten times the default flux cut-off (the same error
+# on this scene with a third fewer beams).
+GENERATED = {"s2_smooth_mesh": [["--max-fragment-subdivision", "2"],
+                                ["--max-fragment-subdivision", "2", "--min-flux", "1e-6"]]}
 SMOOTH_REFERENCE_SPP = 20096
 
 
@@ -172,8 +176,9 @@ def main():
         with open(os.path.join(where, name + ".json")) as f:
             sigma_ref = json.load(f)["est_noise_rel_rmse"]
         runs = []
-        for k, (config, extra) in enumerate(FRUSTRA_CONFIGS):
-            extra = extra + GENERATED.get(name, [])
+        configs = [(config + (", " + " ".join(options) if options else ""), extra + options)
+                   for options in GENERATED.get(name, [[]]) for config, extra in FRUSTRA_CONFIGS]
+        for k, (config, extra) in enumerate(configs):
             out = os.path.join(args.out, "%s_frustra_%d.exr" % (name, k))
             log("%s: frustra (%s) %s" % (name, config, " ".join(extra)))
             t_f, cmd = run_frustra(args.frustra, gltf, out, args.threads, extra)
