@@ -1,5 +1,6 @@
 #include "frustra/gltf_loader.h"
 #include "frustra/tracer.h"
+#include "scene_generator.h"
 #include "support/scene_builder.h"
 
 #include <gtest/gtest.h>
@@ -36,6 +37,22 @@ TEST(Ledger, BalancesOnEveryShippedScene) {
     ++scenes;
   }
   EXPECT_GE(scenes, 12);  // data/refs, data/loader and data/scenes
+}
+
+// A polygon cut for accuracy (a glass piece for its refraction, a smooth
+// mirror's reflection, a piece in a medium) hands each part its share of the
+// polygon's flux. On a sliver (a generated scene of smooth glass, whose true
+// rays fold a fragment to 1e-33 sr and give it a density of 1e15) each part's
+// measure is rounding: measured one by one, its four quarters carried 6.9e-9 W
+// where the sliver carried 6.6e-24, and the ledger was off by 9.1e-11.
+TEST(Ledger, SliversCutForAccuracyHandOnTheirFlux) {
+  SeededChoices choices(49);
+  const Scene s = load_gltf_from_memory(generate_degenerate_gltf(DegenerateKind::Smooth, choices), "smooth 49", ".",
+                                        {LightUnits::Radiometric});
+  TraceOptions options;
+  options.threads = 1;
+  const LightTransport t = trace_lights(s, options);
+  EXPECT_LE(t.ledger.total().rel_imbalance(), 1e-12);
 }
 
 TEST(Ledger, JsonHasTotalAndPerLightEntries) {

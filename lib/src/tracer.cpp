@@ -820,12 +820,9 @@ class LightPass {
         sink.absorb(flux * c * (Spectrum(1.0) - mat.base_color));
         reflect(hit, piece, mat.base_color * c, flux, whole, 0, sink);
         return;
-      case SurfaceResponse::Dielectric: {
-        // Glass measures its pieces' flux itself: the coverage goes into the scale.
-        const FragmentHit covered{hit.beam, hit.triangle, hit.tri, hit.material, hit.front, hit.at, hit.scale * c};
-        split_by_glass(covered, piece, whole, sink);
+      case SurfaceResponse::Dielectric:
+        split_by_glass(hit, piece, flux * c, whole, sink);
         return;
-      }
       case SurfaceResponse::Diffuse:
         sink.deposit(flux * c);
         draft_footprint(hit, std::move(piece), sink);
@@ -923,19 +920,20 @@ class LightPass {
   // A glass fragment, refracted with the ior of the beam's band; light not
   // yet split into bands that meets dispersive glass is split here, one beam
   // per band from then on, each with its share of every channel (the shares
-  // sum to one, so the flux is unchanged).
-  void split_by_glass(const FragmentHit& hit, const ConvexPolygon& piece, double whole, SplitSink& sink) {
-    const double uncut = measure(hit.beam, piece) / whole;
+  // sum to one, so the flux is unchanged). `piece` carries `flux`.
+  void split_by_glass(const FragmentHit& hit, const ConvexPolygon& piece, const Spectrum& flux, double whole,
+                      SplitSink& sink) {
     if (!splits_into_bands(hit.material, hit.beam.band)) {
-      refract(hit, piece, 0, uncut, sink);
+      refract(hit, piece, flux, whole, 0, sink);
       return;
     }
+    const double band_whole = whole / double(options_.bands.size());
     for (std::size_t k = 0; k < options_.bands.size(); ++k) {
       Beam banded = hit.beam;
       banded.band = int(k);
       banded.intensity *= options_.bands.colour[k];
       const FragmentHit band_hit{banded, hit.triangle, hit.tri, hit.material, hit.front, hit.at, hit.scale};
-      refract(band_hit, piece, 0, uncut * double(options_.bands.size()), sink);
+      refract(band_hit, piece, flux * options_.bands.colour[k], band_whole, 0, sink);
     }
   }
 
@@ -950,42 +948,54 @@ class LightPass {
     const Beam& beam = hit.beam;
     std::vector<std::pair<ConvexPolygon, Spectrum>> pieces;
     attenuated_pieces(beam, polygon, false, 0, pieces);
-    const Spectrum left = attenuated_flux(beam, pieces, flux, hit.scale);
+    const Spectrum left = attenuated_flux(beam, pieces, flux);
     sink.lose(flux - left, medium_of(beam).scattered_share());
     if (surface_response(hit.material, hit.front) == SurfaceResponse::Diffuse) {
       book_fragment(hit, polygon, left, 1.0, sink);
       return;
     }
-    for (auto& [piece, t] : pieces) {
+    const std::vector<double> shares = measure_shares(beam, pieces);
+    for (std::size_t k = 0; k < pieces.size(); ++k) {
+      auto& [piece, t] = pieces[k];
       Beam tinted = beam;
       tinted.intensity *= t;
       const FragmentHit tinted_hit{tinted, hit.triangle, hit.tri, hit.material, hit.front, hit.at, hit.scale};
-      const double whole = measure(beam, piece) / std::max(measure(beam, polygon), 1e-300);
-      book_fragment(tinted_hit, piece, tinted.intensity * measure(tinted, piece) * hit.scale, whole, sink);
+      book_fragment(tinted_hit, piece, flux * t * shares[k], shares[k], sink);
     }
   }
 
+  // The share of a polygon's light that each of the pieces it was cut into
+  // carries: their measures over their sum, so that the shares add up to one
+  // however thin the polygon (a sliver's pieces measure rounding: measured
+  // one by one, their fluxes need not add up to the polygon's). Equal shares
+  // where every piece is degenerate.
+  static const ConvexPolygon& polygon_of(const ConvexPolygon& p) { return p; }
+  static const ConvexPolygon& polygon_of(const std::pair<ConvexPolygon, Spectrum>& p) { return p.first; }
+  template <class Piece>
+  std::vector<double> measure_shares(const Beam& beam, const std::vector<Piece>& pieces) const {
+    std::vector<double> shares;
+    double total = 0.0;
+    for (const Piece& p : pieces) total += shares.emplace_back(std::max(measure(beam, polygon_of(p)), 0.0));
+    for (double& s : shares) s = total > 0.0 ? s / total : 1.0 / double(shares.size());
+    return shares;
+  }
+
   // What is left of `flux`, the light of the beam through `pieces` (with
-  // their transmittances: attenuated_pieces) scaled by `scale`: exactly
-  // `flux` where nothing is taken.
+  // their transmittances: attenuated_pieces), each piece carrying its share:
+  // exactly `flux` where nothing is taken.
   Spectrum attenuated_flux(const Beam& beam, const std::vector<std::pair<ConvexPolygon, Spectrum>>& pieces,
-                           const Spectrum& flux, double scale) const {
-    Spectrum left(0.0), arrived(0.0);
-    for (const auto& [piece, t] : pieces) {
-      const Spectrum f = beam.intensity * measure(beam, piece) * scale;
-      arrived += f;
-      left += f * t;
-    }
-    // The pieces' fluxes add up to the fragment's to rounding: book exactly it.
-    // (A band's channel may be negative, so test for zero, not for > 0.)
-    for (int c = 0; c < 3; ++c) left[c] = arrived[c] != 0.0 ? left[c] * flux[c] / arrived[c] : 0.0;
+                           const Spectrum& flux) const {
+    const std::vector<double> shares = measure_shares(beam, pieces);
+    Spectrum left(0.0);
+    for (std::size_t k = 0; k < pieces.size(); ++k) left += flux * pieces[k].second * shares[k];
     return left;
   }
+
   // The same for light that escapes through `piece`, to the medium's edge.
   Spectrum attenuated_flux(const Beam& beam, const ConvexPolygon& piece, const Spectrum& flux, bool escaping) const {
     std::vector<std::pair<ConvexPolygon, Spectrum>> pieces;
     attenuated_pieces(beam, piece, escaping, 0, pieces);
-    return attenuated_flux(beam, pieces, flux, 1.0);
+    return attenuated_flux(beam, pieces, flux);
   }
 
   // Cuts `poly` (up to max_fragment_subdivision times) until the transmittance
@@ -1022,14 +1032,12 @@ class LightPass {
   // infinity) stay parallel through a flat interface, with one Fresnel factor:
   // exact, with nothing to fit. On a smooth triangle each corner's ray
   // refracts at its own shading normal (glass_at), and may focus to a real
-  // point: a converging child. `uncut` is the measure of the uncut fragment;
-  // `reflected`, where a smooth piece's reflection is gathered (fresnel_split).
-  void refract(const FragmentHit& hit, const ConvexPolygon& piece, int depth, double uncut, SplitSink& sink,
-               Spectrum* reflected = nullptr) {
+  // point: a converging child. The piece carries `flux`, the fraction `whole`
+  // of its uncut fragment's (see admit); `reflected`, where a smooth piece's
+  // reflection is gathered (fresnel_split).
+  void refract(const FragmentHit& hit, const ConvexPolygon& piece, const Spectrum& flux, double whole, int depth,
+               SplitSink& sink, Spectrum* reflected = nullptr) {
     const Beam& beam = hit.beam;
-    const double m = measure(beam, piece);
-    const Spectrum flux = beam.intensity * (m * hit.scale);
-    const double whole = uncut > 0.0 ? m / uncut : 1.0;
     if (beam.apex.at_infinity && !hit.smooth()) {
       const Interface glass = glass_at(hit, piece.v[0], beam.apex.p);
       const std::optional<Vec3> t = glass.transmitted(beam.apex.p);
@@ -1051,19 +1059,22 @@ class LightPass {
       all_tir &= !t;
       if (t) dirs.push_back(*t);
     }
-    const bool may_subdivide = depth < options_.max_fragment_subdivision;
+    // Cuts the piece, unless at the cap: false, and it is refracted whole.
     auto split_on = [&]() {
+      if (depth >= options_.max_fragment_subdivision) return false;
+      const std::vector<ConvexPolygon> subs = subdivide(piece);
+      if (subs.empty()) return false;
+      const std::vector<double> shares = measure_shares(beam, subs);
       // The cut is for the refraction: what a smooth piece's parts reflect
       // is sent on as one reflection of the piece (see fresnel_split).
-      if (!hit.smooth() || reflected) {
-        for (const ConvexPolygon& sub : subdivide(piece)) refract(hit, sub, depth + 1, uncut, sink, reflected);
-        return;
-      }
       Spectrum sum(0.0);
-      for (const ConvexPolygon& sub : subdivide(piece)) refract(hit, sub, depth + 1, uncut, sink, &sum);
-      reflect(hit, piece, Spectrum(1.0), sum, whole, options_.max_fragment_subdivision, sink);
+      Spectrum* gathered = hit.smooth() && !reflected ? &sum : reflected;
+      for (std::size_t k = 0; k < subs.size(); ++k)
+        refract(hit, subs[k], flux * shares[k], whole * shares[k], depth + 1, sink, gathered);
+      if (gathered == &sum) reflect(hit, piece, Spectrum(1.0), sum, whole, options_.max_fragment_subdivision, sink);
+      return true;
     };
-    if (any_tir && !all_tir && may_subdivide) return split_on();
+    if (any_tir && !all_tir && split_on()) return;
     const Vec3 c = piece.centroid();
     const Vec3 dc = hit.incoming(c);
     const Interface glass = glass_at(hit, c, dc);
@@ -1072,7 +1083,7 @@ class LightPass {
     // A thin sheet passes the light straight on: the parent's apex, and sense.
     FittedApex fit{beam.apex, beam.converging, 0.0};
     if (!glass.thin() && dirs.size() == piece.v.size()) fit = fit_rays(hit, piece.v, dirs);
-    if ((fit.error > options_.tolerance || r_max - r_min > options_.tolerance) && may_subdivide) return split_on();
+    if ((fit.error > options_.tolerance || r_max - r_min > options_.tolerance) && split_on()) return;
     if (!std::isfinite(fit.apex.p.x + fit.apex.p.y + fit.apex.p.z) || any_tir) {
       const std::optional<Vec3> t = glass.transmitted(dc);
       fit = {fallback_apex(beam, c, t ? *t : dc), false, 0.0};
@@ -1203,12 +1214,13 @@ class LightPass {
     std::vector<Vec3> dirs;
     for (const Vec3& q : piece.v) dirs.push_back(ray(q));
     const FittedApex fit = fit_rays(hit, piece.v, dirs);
-    if (fit.error > options_.tolerance && depth < options_.max_fragment_subdivision) {
-      const double m = measure(beam, piece);
-      for (const ConvexPolygon& sub : subdivide(piece)) {
-        const double part = m > 0.0 ? measure(beam, sub) / m : 0.0;
-        reflect_smooth(hit, sub, kept * part, whole * part, depth + 1, sink);
-      }
+    const std::vector<ConvexPolygon> subs =
+        fit.error > options_.tolerance && depth < options_.max_fragment_subdivision ? subdivide(piece)
+                                                                                     : std::vector<ConvexPolygon>{};
+    if (!subs.empty()) {
+      const std::vector<double> shares = measure_shares(beam, subs);
+      for (std::size_t k = 0; k < subs.size(); ++k)
+        reflect_smooth(hit, subs[k], kept * shares[k], whole * shares[k], depth + 1, sink);
       return;
     }
     // Its centroid's adjoint (see shading_adjoint), as a refraction's.
