@@ -227,6 +227,40 @@ TEST(Render, EdgeSamplingRefinesOnlyTheShadowEdge) {
   }
 }
 
+// A smooth mesh is one surface to edge sampling: its triangles' edges are no
+// edges of the image (its shading normals are continuous across them), so a
+// smooth mirror ball against a black sky is sampled again only where its
+// outline crosses a pixel; the same mesh flat-shaded, at every facet's edge.
+TEST(Render, EdgeSamplingSeesASmoothMeshAsOneSurface) {
+  constexpr int kWidth = 48;
+  constexpr double kDistance = 4.0, kRadius = 1.0, kFov = 0.6;
+  // Pixels whose square the true sphere's outline (a circle about the image's
+  // centre) passes within a pixel of: the mesh's outline lies inside it by
+  // far less than a pixel.
+  const double outline = std::tan(std::asin(kRadius / kDistance)) / std::tan(kFov / 2.0) * kWidth / 2.0;
+  std::uint64_t near_outline = 0;
+  for (int j = 0; j < kWidth; ++j)
+    for (int i = 0; i < kWidth; ++i)
+      near_outline += std::abs(std::hypot(i + 0.5 - kWidth / 2.0, j + 0.5 - kWidth / 2.0) - outline) < 1.5;
+  std::uint64_t refined[2];
+  for (const bool smooth : {false, true}) {
+    Scene s;
+    testing::add_sphere(s, {0, 0, 0}, kRadius, 3, add_material(s, Spectrum(0.9), MaterialKind::Mirror), smooth);
+    testing::add_camera(s, {0, 0, kDistance}, {0, 0, 0}, kFov, 1.0);
+    s.finalise();
+    const LightTransport t = trace_lights(s);  // no light: the sky is black
+    RenderOptions ro;
+    ro.width = kWidth;
+    ro.spp = 4;
+    ro.edge_spp = 16;
+    CameraStats stats;
+    render_camera(s, FootprintIndex(t.footprints, s.triangles), ro, &stats);
+    refined[smooth] = stats.refined_pixels;
+  }
+  EXPECT_LE(refined[true], near_outline);
+  EXPECT_GT(refined[false], 2 * near_outline) << refined[true];  // the facets' edges cover the ball
+}
+
 // The exact direct view: the same scene with no samples at all, and the
 // shadow's edge column at its exact lit fraction (to rounding), whatever the
 // sample counts asked for.

@@ -39,11 +39,17 @@ constexpr double kMinSkyFraction = 1e-9;
 
 // Which surface a triangle is part of, for edge sampling: its material and its
 // plane to float precision, so that a flat floor of many triangles is one
-// surface and the facets of a curved mesh (flat-shaded) are not.
+// surface and the facets of a curved mesh (flat-shaded) are not; a smooth
+// mesh's triangles are one surface (its mesh primitive's), as its shading
+// normals are continuous across their edges.
 std::uint64_t surface_key(const Triangle& tri) {
+  std::uint64_t h = std::uint64_t(tri.material) * 0x9e3779b97f4a7c15ull + 1;
+  if (tri.shading >= 0) {
+    for (int id : {tri.mesh, tri.primitive}) h = (h ^ std::uint64_t(std::uint32_t(id))) * 0x100000001b3ull;
+    return ~h;
+  }
   const Vec3 n = glm::normalize(tri.normal());
   const float plane[4] = {float(n.x), float(n.y), float(n.z), float(glm::dot(n, tri.v[0]))};
-  std::uint64_t h = std::uint64_t(tri.material) * 0x9e3779b97f4a7c15ull + 1;
   for (float f : plane) h = (h ^ std::bit_cast<std::uint32_t>(f)) * 0x100000001b3ull;
   return h;
 }
