@@ -169,7 +169,7 @@ int main(int argc, char** argv) {
   std::uint64_t first_seed = 1;
   std::vector<std::string> kernel_names{"double", "filtered", "exact"}, files;
   bool verbose = false, referee = false;
-  cli.add_option("-k,--scenes", scenes, "number of scenes (kinds in turn: soup, tiles, mirrors, glass, scales)")
+  cli.add_option("-k,--scenes", scenes, "number of scenes (kinds in turn: soup, tiles, mirrors, glass, scales, smooth)")
       ->check(CLI::Range(1, 1000000))->capture_default_str();
   cli.add_option("--seed", first_seed, "seed of the first scene")->capture_default_str();
   cli.add_option("--scene", files, "audit this glTF file instead of generated scenes (repeatable)")

@@ -25,6 +25,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <chrono>
 #include <functional>
 #include <iterator>
@@ -917,6 +918,16 @@ class LightPass {
     return d;
   }
 
+  // What light arriving at a corner of a glass piece does there: its Fresnel
+  // reflectance and its refracted ray (none: totally reflected). The cuts of one fragment share their corners, and the child
+  // beams ask their corners' rays again (corner_ray).
+  struct CornerRay {
+    Vec3 q;
+    double reflectance;
+    std::optional<Vec3> transmitted;
+  };
+  using CornerRays = std::vector<CornerRay>;
+
   // A glass fragment, refracted with the ior of the beam's band; light not
   // yet split into bands that meets dispersive glass is split here, one beam
   // per band from then on, each with its share of every channel (the shares
@@ -924,7 +935,8 @@ class LightPass {
   void split_by_glass(const FragmentHit& hit, const ConvexPolygon& piece, const Spectrum& flux, double whole,
                       SplitSink& sink) {
     if (!splits_into_bands(hit.material, hit.beam.band)) {
-      refract(hit, piece, flux, whole, 0, sink);
+      CornerRays corners;
+      refract(hit, piece, flux, whole, 0, sink, corners);
       return;
     }
     const double band_whole = whole / double(options_.bands.size());
@@ -933,7 +945,8 @@ class LightPass {
       banded.band = int(k);
       banded.intensity *= options_.bands.colour[k];
       const FragmentHit band_hit{banded, hit.triangle, hit.tri, hit.material, hit.front, hit.at, hit.scale};
-      refract(band_hit, piece, flux * options_.bands.colour[k], band_whole, 0, sink);
+      CornerRays corners;
+      refract(band_hit, piece, flux * options_.bands.colour[k], band_whole, 0, sink, corners);
     }
   }
 
@@ -1033,10 +1046,11 @@ class LightPass {
   // exact, with nothing to fit. On a smooth triangle each corner's ray
   // refracts at its own shading normal (glass_at), and may focus to a real
   // point: a converging child. The piece carries `flux`, the fraction `whole`
-  // of its uncut fragment's (see admit); `reflected`, where a smooth piece's
-  // reflection is gathered (fresnel_split).
+  // of its uncut fragment's (see admit); `corners`, the rays at the corners
+  // met so far (corner_ray); `reflected`, where a smooth piece's reflection
+  // is gathered (fresnel_split).
   void refract(const FragmentHit& hit, const ConvexPolygon& piece, const Spectrum& flux, double whole, int depth,
-               SplitSink& sink, Spectrum* reflected = nullptr) {
+               SplitSink& sink, CornerRays& corners, Spectrum* reflected = nullptr) {
     const Beam& beam = hit.beam;
     if (beam.apex.at_infinity && !hit.smooth()) {
       const Interface glass = glass_at(hit, piece.v[0], beam.apex.p);
@@ -1049,15 +1063,12 @@ class LightPass {
     double r_min = 1.0, r_max = 0.0;
     bool any_tir = false, all_tir = true;
     for (const Vec3& q : piece.v) {
-      const Vec3 d = hit.incoming(q);
-      const Interface glass = glass_at(hit, q, d);
-      const double r = glass.reflectance(d);
-      r_min = std::min(r_min, r);
-      r_max = std::max(r_max, r);
-      const std::optional<Vec3> t = glass.transmitted(d);
-      any_tir |= !t;
-      all_tir &= !t;
-      if (t) dirs.push_back(*t);
+      const CornerRay ray = corner_ray(hit, q, corners);
+      r_min = std::min(r_min, ray.reflectance);
+      r_max = std::max(r_max, ray.reflectance);
+      any_tir |= !ray.transmitted;
+      all_tir &= !ray.transmitted;
+      if (ray.transmitted) dirs.push_back(*ray.transmitted);
     }
     // Cuts the piece, unless at the cap: false, and it is refracted whole.
     auto split_on = [&]() {
@@ -1070,7 +1081,7 @@ class LightPass {
       Spectrum sum(0.0);
       Spectrum* gathered = hit.smooth() && !reflected ? &sum : reflected;
       for (std::size_t k = 0; k < subs.size(); ++k)
-        refract(hit, subs[k], flux * shares[k], whole * shares[k], depth + 1, sink, gathered);
+        refract(hit, subs[k], flux * shares[k], whole * shares[k], depth + 1, sink, corners, gathered);
       if (gathered == &sum) reflect(hit, piece, Spectrum(1.0), sum, whole, options_.max_fragment_subdivision, sink);
       return true;
     };
@@ -1098,11 +1109,19 @@ class LightPass {
     // rays: the child carries them on.
     RayAt ray_at;
     if (!glass.thin() || !beam.rays.empty())
-      ray_at = [&](const Vec3& q) {
-        const Vec3 d = hit.incoming(q);
-        return glass_at(hit, q, d).transmitted(d);
-      };
+      ray_at = [&](const Vec3& q) { return corner_ray(hit, q, corners).transmitted; };
     fresnel_split(hit, piece, r, adjoint, fit.apex, fit.converging, flux, whole, ray_at, sink, reflected);
+  }
+
+  // What light arriving at q, a corner of a glass piece, does there (see
+  // CornerRay): worked out once per fragment, kept in `known` (the same bits,
+  // the same point).
+  CornerRay corner_ray(const FragmentHit& hit, const Vec3& q, CornerRays& known) const {
+    for (auto k = known.rbegin(); k != known.rend(); ++k)
+      if (std::memcmp(&k->q, &q, sizeof(Vec3)) == 0) return *k;
+    const Vec3 d = hit.incoming(q);
+    const Interface glass = glass_at(hit, q, d);
+    return known.emplace_back(CornerRay{q, glass.reflectance(d), glass.transmitted(d)});
   }
 
   // The apex fitted to a child's true rays `dirs` at the corners `points` of
