@@ -12,9 +12,11 @@ sphere's normals at its vertices) whose reference Mitsuba renders here first
 (bench/smooth_mesh_ref.py, 20,096 spp, kept in OUT for the next run), with the
 option sets GENERATED gives it:
 
-1. frustra renders it (median wall time of 3 runs, load included) and its
-   relative RMSE against the reference over the mask is measured (compare.py's
-   figure). The reference is noisy itself (its own RMSE against the exact image,
+1. frustra renders it (wall time, load included: the median of 3 runs before
+   Mitsuba's, one every FRUSTRA_EVERY seconds of Mitsuba's render time between
+   its passes, and 3 after, since a shared machine's speed drifts by as much
+   as 2x over the minutes Mitsuba takes) and its relative RMSE against the
+   reference over the mask is measured (compare.py's figure). The reference is noisy itself (its own RMSE against the exact image,
    sigma_ref, is in its JSON), so frustra's own error is sqrt(rmse^2 - sigma_ref^2).
 2. Mitsuba's ptracer (the reference's own integrator and set-up, from
    ../shared/tools/mitsuba_ref.py) renders the same scene in passes of
@@ -59,6 +61,8 @@ SCENES = ["s2_glass_sphere", "s3_mirror_shadow", "s2_smooth_mesh"]
 GENERATED = {"s2_smooth_mesh": [["--max-fragment-subdivision", "2"],
                                 ["--max-fragment-subdivision", "2", "--min-flux", "1e-6"]]}
 SMOOTH_REFERENCE_SPP = 20096
+# frustra is timed again after this many seconds of Mitsuba's render time.
+FRUSTRA_EVERY = 60.0
 
 
 # Passes use seeds from here: far from the ones the references were made with
@@ -76,6 +80,7 @@ def own_error(rmse, sigma_ref):
 
 
 def run_frustra(binary, gltf, out, threads, extra, runs=3):
+    """frustra's wall times of `runs` renders, and its command."""
     cmd = [binary, gltf, "-o", out, "-w", "320", "-t", str(threads), "-q"] + extra
     times = []
     for _ in range(runs):
@@ -84,25 +89,29 @@ def run_frustra(binary, gltf, out, threads, extra, runs=3):
         if run.returncode != 0:
             sys.exit("vs_mitsuba.py: error: %s failed:\n%s" % (" ".join(cmd), run.stderr))
         times.append(time.perf_counter() - t)
-    return statistics.median(times), cmd
+    return times, cmd
 
 
-def run_mitsuba(mitsuba_ref, gltf, ref, mask, sigma_ref, targets, threads, pass_spp, max_seconds, log):
+def run_mitsuba(mitsuba_ref, gltf, ref, mask, sigma_ref, targets, threads, pass_spp, max_seconds, log, between):
     """Renders until its rmse against the reference is at most each of `targets`;
-    returns, per target, the samples and seconds it took (or their extrapolation)."""
+    returns, per target, the samples and seconds it took (or their extrapolation).
+    Calls `between` after every FRUSTRA_EVERY seconds of render time."""
     mi, dr, variant = mitsuba_ref.init_mitsuba()
     dr.set_thread_count(threads)
     desc = mitsuba_ref.lsde_io.load_gltf(gltf)
     scene, _ = mitsuba_ref.build_scene(desc, 320, 240)
     mitsuba_ref.check_camera(scene, desc, 320, 240)
     np.array(mi.render(scene, spp=pass_spp, seed=1))  # JIT compilation and warm-up
-    total, spp, seconds, k = None, 0, 0.0, 0
+    total, spp, seconds, k, last_between = None, 0, 0.0, 0, 0.0
     checkpoint = pass_spp
     rows, reached = [], [None] * len(targets)
     while True:
         t = time.perf_counter()
         img = np.array(mi.render(scene, spp=pass_spp, seed=SEED_BASE + k), np.float64)
         seconds += time.perf_counter() - t
+        if seconds - last_between >= FRUSTRA_EVERY:
+            between()
+            last_between = seconds
         img[~np.isfinite(img)] = 0.0
         total = img * pass_spp if total is None else total + img * pass_spp
         spp += pass_spp
@@ -181,20 +190,29 @@ def main():
         for k, (config, extra) in enumerate(configs):
             out = os.path.join(args.out, "%s_frustra_%d.exr" % (name, k))
             log("%s: frustra (%s) %s" % (name, config, " ".join(extra)))
-            t_f, cmd = run_frustra(args.frustra, gltf, out, args.threads, extra)
+            times, cmd = run_frustra(args.frustra, gltf, out, args.threads, extra)
             e_f = rel_rmse(compare.read_exr(out), ref, mask)
-            log("  frustra %.2f s  rel_rmse %.5f (reference noise %.5f)" % (t_f, e_f, sigma_ref))
-            runs.append((config, cmd, t_f, e_f))
+            log("  frustra %.2f s  rel_rmse %.5f (reference noise %.5f)" % (statistics.median(times), e_f, sigma_ref))
+            runs.append((config, cmd, times, e_f, out, extra))
         # Mitsuba's targets: frustra's errors, and the reference's own noise level
         # (an image whose own error is sigma_ref is sqrt(2) sigma_ref from the
         # reference), the latter only asked of Mitsuba when frustra is there itself.
         at_noise = math.sqrt(2.0) * sigma_ref
-        targets = [e_f for _, _, _, e_f in runs]
+        targets = [run[3] for run in runs]
         if any(e_f <= at_noise for e_f in targets):
             targets.append(at_noise)
+        def time_frustra(count):
+            for config, _, times, _, out, extra in runs:
+                times += run_frustra(args.frustra, gltf, out, args.threads, extra, count)[0]
+
         with smooth_mesh_ref.smooth_glass_meshes(mitsuba_ref) if generated else contextlib.nullcontext():
             m = run_mitsuba(mitsuba_ref, gltf, ref, mask, sigma_ref, targets, args.threads,
-                            args.pass_spp, args.max_seconds, log)
+                            args.pass_spp, args.max_seconds, log, lambda: time_frustra(1))
+        time_frustra(3)
+        for k, (config, cmd, times, e_f, _, _) in enumerate(runs):
+            log("%s: frustra (%s): %s s, median %.2f s" % (
+                name, config, " ".join("%.2f" % t for t in times), statistics.median(times)))
+            runs[k] = (config, cmd, statistics.median(times), e_f)
         noise = m["reached"][len(runs)] if len(targets) > len(runs) else None
         for k, (config, cmd, t_f, e_f) in enumerate(runs):
             same = m["reached"][k]
