@@ -919,8 +919,9 @@ class LightPass {
   }
 
   // What light arriving at a corner of a glass piece does there: its Fresnel
-  // reflectance and its refracted ray (none: totally reflected). The cuts of one fragment share their corners, and the child
-  // beams ask their corners' rays again (corner_ray).
+  // reflectance and its refracted ray (none: totally reflected). The cuts of
+  // one fragment share their corners, and the child beams ask their corners'
+  // rays again (corner_ray).
   struct CornerRay {
     Vec3 q;
     double reflectance;
