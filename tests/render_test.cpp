@@ -234,8 +234,8 @@ TEST(Render, EdgeSamplingRefinesOnlyTheShadowEdge) {
 TEST(Render, EdgeSamplingSeesASmoothMeshAsOneSurface) {
   constexpr int kWidth = 48;
   constexpr double kDistance = 4.0, kRadius = 1.0, kFov = 0.6;
-  // Pixels whose square the true sphere's outline (a circle about the image's
-  // centre) passes within a pixel of: the mesh's outline lies inside it by
+  // Pixels whose centre lies within 1.5 pixels of the true sphere's outline
+  // (a circle about the image's centre): the mesh's outline lies inside it by
   // far less than a pixel.
   const double outline = std::tan(std::asin(kRadius / kDistance)) / std::tan(kFov / 2.0) * kWidth / 2.0;
   std::uint64_t near_outline = 0;

@@ -962,13 +962,13 @@ class LightPass {
     const Beam& beam = hit.beam;
     std::vector<std::pair<ConvexPolygon, Spectrum>> pieces;
     attenuated_pieces(beam, polygon, false, 0, pieces);
-    const Spectrum left = attenuated_flux(beam, pieces, flux);
+    const std::vector<double> shares = measure_shares(beam, pieces);
+    const Spectrum left = attenuated_flux(pieces, shares, flux);
     sink.lose(flux - left, medium_of(beam).scattered_share());
     if (surface_response(hit.material, hit.front) == SurfaceResponse::Diffuse) {
       book_fragment(hit, polygon, left, 1.0, sink);
       return;
     }
-    const std::vector<double> shares = measure_shares(beam, pieces);
     for (std::size_t k = 0; k < pieces.size(); ++k) {
       auto& [piece, t] = pieces[k];
       Beam tinted = beam;
@@ -994,12 +994,11 @@ class LightPass {
     return shares;
   }
 
-  // What is left of `flux`, the light of the beam through `pieces` (with
-  // their transmittances: attenuated_pieces), each piece carrying its share:
-  // exactly `flux` where nothing is taken.
-  Spectrum attenuated_flux(const Beam& beam, const std::vector<std::pair<ConvexPolygon, Spectrum>>& pieces,
-                           const Spectrum& flux) const {
-    const std::vector<double> shares = measure_shares(beam, pieces);
+  // What is left of `flux`, the light through `pieces` (with their
+  // transmittances: attenuated_pieces), each carrying its share of it
+  // (measure_shares): exactly `flux` where nothing is taken.
+  static Spectrum attenuated_flux(const std::vector<std::pair<ConvexPolygon, Spectrum>>& pieces,
+                                  const std::vector<double>& shares, const Spectrum& flux) {
     Spectrum left(0.0);
     for (std::size_t k = 0; k < pieces.size(); ++k) left += flux * pieces[k].second * shares[k];
     return left;
@@ -1009,7 +1008,7 @@ class LightPass {
   Spectrum attenuated_flux(const Beam& beam, const ConvexPolygon& piece, const Spectrum& flux, bool escaping) const {
     std::vector<std::pair<ConvexPolygon, Spectrum>> pieces;
     attenuated_pieces(beam, piece, escaping, 0, pieces);
-    return attenuated_flux(beam, pieces, flux);
+    return attenuated_flux(pieces, measure_shares(beam, pieces), flux);
   }
 
   // Cuts `poly` (up to max_fragment_subdivision times) until the transmittance
