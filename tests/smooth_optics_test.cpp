@@ -19,7 +19,8 @@
 #include <cstdio>
 #include <functional>
 #include <mutex>
-#include <vector>
+#include <optional>
+#include <string_view>
 
 namespace frustra {
 namespace {
@@ -461,7 +462,10 @@ TEST(SmoothOptics, SmoothWaterCastsNoSeams) {
 // pieces, is the flux the ledger deposited: the camera sees the light the
 // light pass booked, wherever true rays moved it (their density) and
 // whichever map carried it (fan triangles of a curved beam's section).
-double shown_flux(const Scene& s, const LightTransport& t) {
+// Only the footprints `counted` (all, without), clipped to the positive side
+// of `within` when given.
+double shown_flux(const Scene& s, const LightTransport& t, const std::function<bool(const Footprint&)>& counted = {},
+                  const std::optional<PointPlane>& within = std::nullopt) {
   // Dunavant's degree-5 rule on a triangle: weights and barycentrics.
   const double a1 = 0.059715871789770, b1 = 0.470142064105115, a2 = 0.797426985353087, b2 = 0.101286507323456;
   const double w0 = 0.225, w1 = 0.132394152788506, w2 = 0.125939180544827;
@@ -471,6 +475,7 @@ double shown_flux(const Scene& s, const LightTransport& t) {
                                                                       {w2, {b2, a2, b2}}, {w2, {b2, b2, a2}}}};
   double shown = 0.0;
   for (const Footprint& f : t.footprints) {
+    if (counted && !counted(f)) continue;
     const Vec3 n = glm::normalize(s.triangles[f.triangle].normal());
     // Cut into four until a triangle is small beside its distance from the
     // apex (where 1 / r^2 and a spot's falloff vary).
@@ -487,8 +492,11 @@ double shown_flux(const Scene& s, const LightTransport& t) {
       const double area = 0.5 * glm::length(glm::cross(b - a, c - a));
       for (const auto& [w, l] : rule) shown += w * area * footprint_irradiance(s, f, a * l[0] + b * l[1] + c * l[2], n).x;
     };
-    for (const PolygonView piece : f.pieces)
+    for (const PolygonView view : f.pieces) {
+      ConvexPolygon piece{{view.v.begin(), view.v.end()}};
+      if (within) piece = clip(piece, *within);
       for (std::size_t j = 1; j + 1 < piece.v.size(); ++j) integrate(piece.v[0], piece.v[j], piece.v[j + 1], 0);
+    }
   }
   return shown;
 }
@@ -533,6 +541,50 @@ TEST(SmoothOptics, FootprintsShowTheFluxTheyDeposit) {
   for (const Footprint& f : t.footprints)
     turned += orient3d(f.apex, f.beam_section.v[0], f.beam_section.v[1], f.beam_section.v[2]) != Sign::Positive;
   EXPECT_EQ(turned, 0u);
+}
+
+// Whether a footprint's light came off a surface (its beam has a parent:
+// an id with a generation past the primary's, see Beam::id).
+bool off_a_surface(const Footprint& f) {
+  std::size_t at = f.beam.find('.');
+  while (at != std::string_view::npos) {
+    if (at + 1 < f.beam.size() && f.beam[at + 1] != 'q') return true;
+    at = f.beam.find('.', at + 1);
+  }
+  return false;
+}
+
+// A smooth mirror ball (320 faces) under a point light off its axis, on a
+// floor that takes what the ball reflects down. Each reflected beam's fitted
+// apex sees its section otherwise than the light did; its light is spread
+// over the section as it arrived there (Beam::arrived), so that uncut the
+// floor shows nearly what a trace cut four times (68k beams) shows: 3.2% off
+// in all and 9.5% on the half of the floor away from the light, where spread
+// uniformly in the fitted apex's measure 6.5% and 17%.
+TEST(SmoothOptics, ASmoothMirrorReflectsTheLightWhereItArrived) {
+  Scene s;
+  const int mirror = add_material(s, Spectrum(1.0), MaterialKind::Mirror);
+  add_sphere(s, {0, 0.5, 0}, 0.5, 2, mirror, true);
+  const int white = add_material(s, Spectrum(1.0));
+  testing::add_quad(s, {-3, 0, -3}, {-3, 0, 3}, {3, 0, 3}, {3, 0, -3}, white);
+  testing::add_point_light(s, {0.7, 1.6, 0.2}, Spectrum(1.0));
+  s.finalise();
+  PointPlane away{Apex(Vec3(0.3, 0, 0)), Vec3(0.3, 1, 0), Vec3(0.3, 0, 1)};
+  if (away.side({0, 0, 0}) != Sign::Positive) away = away.flipped();
+  auto floor = [&](int cuts) {
+    TraceOptions o;
+    o.max_fragment_subdivision = cuts;
+    const LightTransport t = trace_lights(s, o);
+    EXPECT_LT(t.ledger.total().rel_imbalance(), 1e-12);
+    const std::pair<double, double> shown{shown_flux(s, t, off_a_surface), shown_flux(s, t, off_a_surface, away)};
+    std::printf("cut %d times: %zu beams, %.7f W reflected onto the floor, %.7f W of it at x < 0.3\n", cuts,
+                std::size_t(t.stats.beams), shown.first, shown.second);
+    return shown;
+  };
+  const auto [all, far_half] = floor(0);
+  const auto [all_converged, far_converged] = floor(4);
+  EXPECT_NEAR(all, all_converged, 0.04 * all_converged);
+  EXPECT_NEAR(far_half, far_converged, 0.11 * far_converged);
 }
 
 // Veach's adjoint for shading normals: a flat square (side 2, facing +y) whose

@@ -61,6 +61,10 @@ std::uint64_t light_signature(const Footprint& f) {
   // ratio: the light jumps from one triangle's footprint to the next.
   for (const Vec3& v : f.source.v)
     for (int k = 0; k < 3; ++k) mix(v[k]);
+  if (f.arrived) {
+    for (int k = 0; k < 3; ++k) mix(f.arrived->apex.p[k]);
+    mix(f.arrived->scale);
+  }
   return h;
 }
 
@@ -295,7 +299,8 @@ namespace {
 // The irradiance of a footprint with a source triangle (Footprint::source) at
 // x: the point u of the beam's section that the affine map of its landing
 // triangle onto the source takes x to, the beam's flux per unit area of its
-// section there (its intensity times the solid angle its apex sees per unit
+// section there (its intensity times the solid angle its apex, or the apex its
+// light arrived from (Beam::arrived), sees per unit
 // area, weighted by the falloff), times the area ratio of the source over the
 // landing. Integrated over a piece it is the beam's flux through the piece's
 // preimage, exactly: what the ledger booked for it.
@@ -316,12 +321,17 @@ Spectrum through_source(const Scene& scene, const Footprint& f, const Vec3& x, c
                        : geometric > 0.0
                            ? std::max(0.0, (f.front ? -1.0 : 1.0) * glm::dot(*shading, travel)) / geometric
                            : 0.0;
-  if (f.apex.at_infinity) return f.intensity * (f.density * std::abs(glm::dot(ns, f.apex.p)) * ratio * shade);
-  const Vec3 d = u - f.apex.p;
+  // Over the source the light lies as its apex's measure has it, or as it
+  // arrived there (Beam::arrived).
+  const Apex& from = f.arrived ? f.arrived->apex : f.apex;
+  const std::optional<Vec3>& axis = f.arrived ? f.arrived->axis : f.axis;
+  const double density = f.arrived ? f.density * f.arrived->scale : f.density;
+  if (from.at_infinity) return f.intensity * (density * std::abs(glm::dot(ns, from.p)) * ratio * shade);
+  const Vec3 d = u - from.p;
   const double r2 = glm::dot(d, d);
   const double r = std::sqrt(r2);
-  const double fall = f.axis ? scene.lights[f.light].falloff(d / r, *f.axis) : 1.0;
-  return f.intensity * (f.density * fall * std::abs(glm::dot(ns, d)) / (r2 * r) * ratio * shade);
+  const double fall = axis ? scene.lights[f.light].falloff(d / r, *axis) : 1.0;
+  return f.intensity * (density * fall * std::abs(glm::dot(ns, d)) / (r2 * r) * ratio * shade);
 }
 
 }  // namespace

@@ -369,7 +369,8 @@ class LightPass {
     if (int(candidates.size()) <= options_.max_candidates || beam.subdivision >= options_.max_subdivision)
       return std::nullopt;
     const PredicateStats before = predicate_stats();
-    const std::vector<Beam> quarters = quarter(beam);
+    std::vector<Beam> quarters = quarter(beam);
+    for (Beam& q : quarters) carry_arrival(q);
     std::vector<std::vector<int>> quarter_candidates(quarters.size());
     for (std::size_t i = 0; i < quarters.size(); ++i)
       beam_candidates(scene_.triangles, scene_.bvh, quarters[i], quarter_candidates[i]);
@@ -406,7 +407,7 @@ class LightPass {
   PartFluxes measure_parts(const Beam& beam, SplitResult& split) const {
     PartFluxes parts;
     for (const ConvexPolygon& piece : split.escaped) {
-      const double m = measure(beam, piece);
+      const double m = section_measure(beam, piece);
       parts.escaped.push_back(beam.intensity * m);
       parts.total += m;
     }
@@ -602,6 +603,14 @@ class LightPass {
     const double m = measure(child, child.base()), whole = measure(beam, beam.base());
     if (!(m > 0.0) || !(whole > 0.0)) return sink.cull(flux);
     child.intensity = flux / m;
+    // Through the focus the section's light is turned over with the section:
+    // as from the arrival's apex mirrored in the focus.
+    if (beam.arrived) {
+      ArrivedLight a = *beam.arrived;
+      a.apex = a.apex.at_infinity ? Apex::infinite(-a.apex.p) : Apex(2.0 * focus - a.apex.p);
+      if (a.axis) a.axis = -*a.axis;
+      set_arrival(child, a);
+    }
     child.share = beam.share * m / whole;
     ++sink.out.stats.past_focus;
     sink.children.push_back(std::move(child));
@@ -670,6 +679,39 @@ class LightPass {
   // spot's falloff): its flux through `poly` is its intensity times this.
   double measure(const Beam& beam, const ConvexPolygon& poly) const {
     return falloff_measure(scene_.lights[beam.light], beam.axis, poly, beam.apex);
+  }
+
+  // The flux per unit intensity of `beam` through `poly`, a region of its
+  // section: its measure, or the measure its light arrived by (Beam::arrived).
+  double section_measure(const Beam& beam, const ConvexPolygon& poly) const {
+    if (!beam.arrived) return measure(beam, poly);
+    const ArrivedLight& a = *beam.arrived;
+    return a.scale * falloff_measure(scene_.lights[beam.light], a.axis, poly, a.apex);
+  }
+
+  // The light of a curved child arrived on its section from its parent's
+  // apex, when that is a true one (see Beam::arrived): `scale` makes the
+  // section carry the child's flux.
+  void set_arrival(Beam& child, const ArrivedLight& arrival) const {
+    child.arrived = arrival;
+    child.arrived->scale = 1.0;
+    const double by_arrival = section_measure(child, child.base()), own = measure(child, child.base());
+    if (by_arrival > 0.0 && own > 0.0) child.arrived->scale = own / by_arrival;
+    else child.arrived.reset();
+  }
+
+  // A part of a beam's section whose light arrived unevenly (a quarter) carries
+  // what arrived on it: its intensity, share and budget, set by its measure,
+  // are set by that, and its scale to its own measure over the arrival's.
+  void carry_arrival(Beam& part) const {
+    if (!part.arrived) return;
+    const double carried = section_measure(part, part.base()), own = measure(part, part.base());
+    if (!(carried > 0.0) || !(own > 0.0)) return;
+    const double ratio = carried / own;
+    part.intensity *= ratio;
+    part.share *= ratio;
+    part.budget *= ratio;
+    part.arrived->scale /= ratio;
   }
 
   // How the light of `beam` lands on `frag`; for a beam with true rays, a
@@ -766,7 +808,7 @@ class LightPass {
         const Vec3 b = map.barycentric(x);
         back.v.push_back(beam.corners[0] * b[0] + beam.corners[j] * b[1] + beam.corners[j + 1] * b[2]);
       }
-      back_measure += measure(beam, back);
+      back_measure += section_measure(beam, back);
     }
     const double m_apex = measure(beam, frag.polygon);
     at.density = m_apex > 0.0 ? back_measure / m_apex : 0.0;
@@ -892,6 +934,7 @@ class LightPass {
     f.axis = beam.axis;
     f.converging = beam.converging;
     if (fan > 0) {
+      f.arrived = beam.arrived;
       // The landing's fan triangle and the section's it came from, turned
       // over where the landing winds the other way seen from the apex (the
       // camera's half-open rule reads it as a positive cone): where the true
@@ -1192,7 +1235,7 @@ class LightPass {
       carried = kept * adjoint;
       sink.gain(carried - kept);
     }
-    // Uniform over the child by construction: its flux over its measure.
+    // Its flux over its measure; spread as it arrived, if curved (make_child).
     spawn(hit, BeamKind::Refracted, apex, converging, piece, std::nullopt, carried, whole, ray_at, sink, adjoint);
   }
 
@@ -1222,7 +1265,7 @@ class LightPass {
   // The reflection of a piece of a smooth triangle, carrying `kept`: its apex
   // fitted to the reflected rays at the piece's corners, the piece subdivided
   // (up to max_fragment_subdivision times in all) while the fit misses them by
-  // more than the tolerance. Uniform over the child, as a refracted one is.
+  // more than the tolerance. Spread as it arrived, as a refracted one is.
   void reflect_smooth(const FragmentHit& hit, const ConvexPolygon& piece, const Spectrum& kept, double whole,
                       int depth, SplitSink& sink) const {
     const Beam& beam = hit.beam;
@@ -1364,6 +1407,8 @@ class LightPass {
     const double m = measure(child, child.base());
     if (!(m > 0.0)) return std::nullopt;
     child.intensity = kept / m;
+    if (child.curved && !child.rays.empty() && parent.rays.empty())
+      set_arrival(child, ArrivedLight{parent.apex, parent.axis});
     // A piece cut for accuracy (or a band) is judged as part of what the
     // uncut fragment would have spawned (see admit).
     child.share = whole;

@@ -22,6 +22,17 @@ namespace frustra {
 // converging beam going on past its focus (see Beam::converging).
 enum class BeamKind { Primary, Reflected, Refracted, PastFocus };
 
+// How a curved beam's light lies over its section (Beam::arrived): as it
+// arrived there from a true apex `apex` (with its spot falloff `axis`). The
+// flux through a region X of the section is the beam's intensity times
+// `scale` times that apex's measure of X (falloff_measure); `scale` makes the
+// whole section carry the beam's flux.
+struct ArrivedLight {
+  Apex apex;
+  std::optional<Vec3> axis;
+  double scale = 1.0;
+};
+
 struct FRUSTRA_API Beam {
   Apex apex;
   // Points on the beam's edge rays, in the order that makes
@@ -44,6 +55,12 @@ struct FRUSTRA_API Beam {
   // them, and where its light lands is taken from them wherever it can be
   // (see LightPass::land); a flat surface's fits are within the tolerance.
   bool curved = false;
+  // A curved beam's light spread over its section as it arrived there, where
+  // that arrival was a point's (a light, a flat mirror's image of one): a
+  // fitted apex near a strongly curved section (a pencil converging inside a
+  // ball) spreads it far from how it came. None: uniform in the apex's
+  // measure, as every beam from a true apex is.
+  std::optional<ArrivedLight> arrived;
   // The surface the beam left (a mirror's plane), oriented so that the beam
   // travels into its positive side: only geometry strictly beyond it can be hit.
   // None for primary beams, whose apex is the light itself.
@@ -70,7 +87,7 @@ struct FRUSTRA_API Beam {
   // the light's own angular falloff: radiant intensity about a finite apex
   // (W/sr), irradiance across the rays for an apex at infinity (W/m^2). The
   // light's, times the reflectances met on the way (for a refracted beam, its
-  // flux over its measure: uniform by construction).
+  // flux over its measure; spread over its section as `arrived` has it, if so).
   Spectrum intensity{0.0};
   // The spot light's axis as seen in this beam's frame (each mirror reflects
   // it), so that the falloff of a direction w from the apex is f(axis . w)

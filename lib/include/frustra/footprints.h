@@ -67,6 +67,9 @@ struct FRUSTRA_API Footprint {
   // over, the landings of two overlap, and each shows its own light there.
   // Empty: the apex's irradiance times the density.
   PolygonView source;
+  // How the beam's light lies over that source (Beam::arrived): the light at x
+  // is then the arrival's measure per unit area there, times its scale.
+  std::optional<ArrivedLight> arrived;
   PolygonList pieces;                 // convex, on the triangle, inside positive
 };
 
