@@ -57,9 +57,12 @@ SCENES = ["s2_glass_sphere", "s3_mirror_shadow", "s2_smooth_mesh"]
 # Scenes made here, not read from ../shared/refs, and the option sets frustra
 # runs them with (each with each of FRUSTRA_CONFIGS): the smooth ball cut
 # twice, and cut twice with ten times the default flux cut-off (the same error
-# on this scene with a third fewer beams).
+# on this scene with a third fewer beams), and with thirty times it (the
+# largest that keeps the reference's light paths at its noise level: culling
+# the faint light the ball throws wide, at 1e-5 its error is 0.12).
 GENERATED = {"s2_smooth_mesh": [["--max-fragment-subdivision", "2"],
-                                ["--max-fragment-subdivision", "2", "--min-flux", "1e-6"]]}
+                                ["--max-fragment-subdivision", "2", "--min-flux", "1e-6"],
+                                ["--max-fragment-subdivision", "2", "--min-flux", "3e-6"]]}
 SMOOTH_REFERENCE_SPP = 20096
 # frustra is timed again after this many seconds of Mitsuba's render time.
 FRUSTRA_EVERY = 60.0
