@@ -689,9 +689,10 @@ class LightPass {
     return a.scale * falloff_measure(scene_.lights[beam.light], a.axis, poly, a.apex);
   }
 
-  // The light of a curved child arrived on its section from its parent's
-  // apex, when that is a true one (see Beam::arrived): `scale` makes the
-  // section carry the child's flux.
+  // Spreads a child's light over its section as `arrival` has it (see
+  // Beam::arrived: a curved child of a beam from a true apex, make_child, and
+  // light past a focus, go_past_focus), its scale set so that the section
+  // carries the child's flux; none where either measure vanishes.
   void set_arrival(Beam& child, const ArrivedLight& arrival) const {
     child.arrived = arrival;
     child.arrived->scale = 1.0;
