@@ -560,7 +560,7 @@ bool off_a_surface(const Footprint& f) {
 // over the section as it arrived there (Beam::arrived), so that uncut the
 // floor shows nearly what a trace cut four times (68k beams) shows: 3.2% off
 // in all and 9.5% on the half of the floor away from the light, where spread
-// uniformly in the fitted apex's measure 6.5% and 17%.
+// uniformly in the fitted apex's measure 6.4% and 17%.
 TEST(SmoothOptics, ASmoothMirrorReflectsTheLightWhereItArrived) {
   Scene s;
   const int mirror = add_material(s, Spectrum(1.0), MaterialKind::Mirror);
