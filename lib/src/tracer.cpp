@@ -609,7 +609,7 @@ class LightPass {
       ArrivedLight a = *beam.arrived;
       a.apex = a.apex.at_infinity ? Apex::infinite(-a.apex.p) : Apex(2.0 * focus - a.apex.p);
       if (a.axis) a.axis = -*a.axis;
-      set_arrival(child, a);
+      set_arrival(child, a, m);
     }
     child.share = beam.share * m / whole;
     ++sink.out.stats.past_focus;
@@ -692,11 +692,12 @@ class LightPass {
   // Spreads a child's light over its section as `arrival` has it (see
   // Beam::arrived: a curved child of a beam from a true apex, make_child, and
   // light past a focus, go_past_focus), its scale set so that the section
-  // carries the child's flux; none where either measure vanishes.
-  void set_arrival(Beam& child, const ArrivedLight& arrival) const {
+  // carries the child's flux (`own`: its measure of its section); none where
+  // either measure vanishes.
+  void set_arrival(Beam& child, const ArrivedLight& arrival, double own) const {
     child.arrived = arrival;
     child.arrived->scale = 1.0;
-    const double by_arrival = section_measure(child, child.base()), own = measure(child, child.base());
+    const double by_arrival = section_measure(child, child.base());
     if (by_arrival > 0.0 && own > 0.0) child.arrived->scale = own / by_arrival;
     else child.arrived.reset();
   }
@@ -1409,7 +1410,7 @@ class LightPass {
     if (!(m > 0.0)) return std::nullopt;
     child.intensity = kept / m;
     if (child.curved && !child.rays.empty() && parent.rays.empty())
-      set_arrival(child, ArrivedLight{parent.apex, parent.axis});
+      set_arrival(child, ArrivedLight{parent.apex, parent.axis}, m);
     // A piece cut for accuracy (or a band) is judged as part of what the
     // uncut fragment would have spawned (see admit).
     child.share = whole;
