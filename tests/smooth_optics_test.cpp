@@ -235,7 +235,8 @@ TEST(SmoothOptics, LightPastTheRodsFocalLineSpreadsAsFromALine) {
 // The rod's light leaves it converging to its focal line and meets nothing
 // before it (the screen lies beyond; inside, some internal reflections focus
 // before the far wall): such a beam is not split; all of it goes on past the
-// focus, and the pass counts as split only the beams that were. The screen is
+// focus, and the pass counts as split only the beams that were (nor the
+// finer beams landed on the split of one that stood for them). The screen is
 // no candidate of light converging to a focus before it: in the air, the
 // converging beams that are split are the ones that meet it.
 TEST(SmoothOptics, BeamsThatMeetNothingBeforeTheirFocusAreNotSplit) {
@@ -246,11 +247,13 @@ TEST(SmoothOptics, BeamsThatMeetNothingBeforeTheirFocusAreNotSplit) {
   add_directional_light(s, {0, -1, 0}, Spectrum(1.0));
   s.finalise();
   std::mutex lock;
-  std::uint64_t seen = 0, passed = 0, passed_outside = 0, converging_exits = 0, childless = 0, split_unmet = 0;
+  std::uint64_t seen = 0, unsplit = 0, passed = 0, passed_outside = 0, converging_exits = 0, childless = 0,
+                split_unmet = 0;
   TraceOptions o;
   o.on_split = [&](const SplitEvent& e) {
     const std::lock_guard<std::mutex> hold(lock);
     ++seen;
+    unsplit += !e.was_split;
     if (!e.beam.converging) return;
     const bool outside = e.beam.medium == -1;
     converging_exits += outside;
@@ -260,6 +263,7 @@ TEST(SmoothOptics, BeamsThatMeetNothingBeforeTheirFocusAreNotSplit) {
     }
     ++passed;
     passed_outside += outside;
+    EXPECT_FALSE(e.was_split);
     EXPECT_TRUE(e.split.fragments.empty());
     ASSERT_EQ(e.split.escaped.size(), 1u);
     // (None where the image of a sliver in the focus is degenerate: culled.)
@@ -277,7 +281,8 @@ TEST(SmoothOptics, BeamsThatMeetNothingBeforeTheirFocusAreNotSplit) {
               (unsigned long long)(passed - passed_outside), (unsigned long long)childless);
   EXPECT_GT(passed_outside, 0u);
   EXPECT_EQ(split_unmet, 0u);
-  EXPECT_EQ(t.stats.beams, seen - passed);
+  EXPECT_EQ(t.stats.beams, seen - unsplit);
+  EXPECT_EQ(unsplit - passed, t.stats.landed_unsplit);
   EXPECT_GE(t.stats.past_focus, passed);
 }
 
@@ -456,6 +461,52 @@ TEST(SmoothOptics, SmoothWaterCastsNoSeams) {
                                                std::pair{3e-4, 2}})
     EXPECT_NEAR(largest_seam(true, 12, tolerance, subdivision), reference, 0.02 * reference)
         << "tolerance " << tolerance << ", cut " << subdivision << " times";
+}
+
+// A smooth piece cut for its rays' fit is sent on as one beam standing for
+// its pieces (Beam::finer): where that beam lands wholly on surfaces nothing
+// hides, its pieces land on its split without splits of their own, each where
+// its true rays take it: the same light as when they are split themselves, at
+// fewer beams. Measured on the floor under the water (rms of the irradiance
+// along a line, relative to its mean): 1.107e-3 from the water cut three times
+// at tolerance 1e-5 either way (1.27e-3 uncut), 5,953 beams split against
+// 8,973, the two 4.6e-17 apart (rounding).
+double floor_rms(const Scene& s, const LightTransport& t, const LightTransport& reference) {
+  const FootprintIndex index(t.footprints, s.triangles), ref(reference.footprints, s.triangles);
+  double mean = 0.0, square = 0.0;
+  const int n = 3000;
+  for (int j = 0; j <= n; ++j) {
+    const Vec3 x(-0.3 + 0.5 * j / double(n), 0.0, 0.25 + 0.05 * j / double(n));  // clear of the diagonal
+    const double want = ref.irradiance(s, 0, x, true).x + ref.irradiance(s, 1, x, true).x;
+    const double got = index.irradiance(s, 0, x, true).x + index.irradiance(s, 1, x, true).x;
+    mean += want / (n + 1);
+    square += (got - want) * (got - want) / (n + 1);
+  }
+  return std::sqrt(square) / mean;
+}
+
+TEST(SmoothOptics, PiecesCutForTheirFitLandWithoutSplitsWhereNothingHides) {
+  const Scene s = rippled_water(true, 24);
+  TraceOptions o;
+  const LightTransport landed = trace_lights(s, o);
+  o.land_finer = false;
+  const LightTransport split = trace_lights(s, o);
+  o.max_fragment_subdivision = 3;
+  o.tolerance = 1e-5;
+  const LightTransport reference = trace_lights(s, o);
+  for (const LightTransport* t : {&landed, &split, &reference})
+    EXPECT_LT(t->ledger.total().rel_imbalance(), 1e-12);
+  const double apart = floor_rms(s, landed, split);
+  const double landed_rms = floor_rms(s, landed, reference), split_rms = floor_rms(s, split, reference);
+  std::printf("floor rms from the reference: landed %.6g (%llu beams split, %llu landed), split %.6g (%llu); "
+              "apart %.2g\n",
+              landed_rms, (unsigned long long)landed.stats.beams, (unsigned long long)landed.stats.landed_unsplit,
+              split_rms, (unsigned long long)split.stats.beams, apart);
+  EXPECT_EQ(split.stats.landed_unsplit, 0u);
+  EXPECT_GT(landed.stats.landed_unsplit, landed.stats.beams / 2);
+  EXPECT_LT(landed.stats.beams, 0.75 * double(split.stats.beams));
+  EXPECT_LT(apart, 1e-12);
+  EXPECT_LT(landed_rms, split_rms * (1.0 + 1e-4));
 }
 
 // The irradiance every footprint gives its points, integrated over its

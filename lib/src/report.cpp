@@ -21,6 +21,7 @@ std::string report_json(const LightTransport& transport, const TraceOptions& opt
                 {"inside_out", s.inside_out},
                 {"converging", s.converging},
                 {"past_focus", s.past_focus},
+                {"landed_unsplit", s.landed_unsplit},
                 {"fragments", s.fragments},
                 {"max_generation", s.max_generation},
                 {"max_partition_correction", s.max_partition_error},

@@ -86,6 +86,7 @@ std::vector<Beam> quarter(const Beam& beam) {
   const double whole = beam_measure(section, beam.apex);
   for (ConvexPolygon& piece : subdivide(section)) {
     Beam c = beam;
+    c.finer.reset();  // the quarters are traced as they are
     c.id = beam.id + ".q" + std::to_string(children.size());
     c.corners = std::move(piece.v);
     if (!beam.rays.empty()) {
@@ -322,7 +323,6 @@ class LightPass {
       out.append(*quarters);
       return out;
     }
-    SplitSink sink{out};
     const PredicateStats before = predicate_stats();
     // A converging beam that meets nothing on the way to its focus (it has no
     // candidate, exactly: see Bvh::query_cone) is not split: all of it
@@ -331,23 +331,147 @@ class LightPass {
     SplitResult split;
     if (passes) normalise_against(split.escaped.emplace_back(beam.base()), beam.apex);
     else split = split_beam(scene_.triangles, candidates, beam);
+    if (!passes) count_split(split, out.stats);
     const PredicateStats in_split = predicate_stats() - before;
+    report_progress(0.0, !passes);
+    if (beam.finer) {
+      const bool unhindered = lands_unhindered(beam, split);
+      out.count_predicates(before);
+      if (options_.on_split) {
+        BeamResult none;
+        notify(beam, candidates, split, SplitSink{none}, in_split, !passes);
+      }
+      std::vector<BeamResult> parts = unhindered ? land_finer(beam, candidates, split) : trace_finer(beam);
+      out.append(parts);
+      return out;
+    }
+    book(beam, candidates, split, passes ? 0.0 : 1.0, !passes, before, in_split, out);
+    return out;
+  }
+
+  // Books `split`, the partition of `beam` (its candidates `candidates`,
+  // `spent` of its budget; the predicates counted from `before`, the split's
+  // own `in_split`), and traces the children it spawns.
+  void book(const Beam& beam, const std::vector<int>& candidates, SplitResult& split, double spent, bool was_split,
+            const PredicateStats& before, const PredicateStats& in_split, BeamResult& out) {
+    SplitSink sink{out};
     std::optional<SplitResult> observed;  // booking moves fragments into footprints: an observer sees a copy
     if (options_.on_split) observed = split;
-    if (!passes) count_split(split, out.stats);
     const PartFluxes parts = measure_parts(beam, split);
     const double scale = partition_scale(beam, parts, sink);
     book_escaped(beam, split, parts, scale, sink);
     book_fragments(beam, split, parts, scale, sink);
     store_footprints(beam, sink);
     name_children(beam, sink.children);
-    share_budget(beam, passes ? 0.0 : 1.0, sink.children);
+    share_budget(beam, spent, sink.children);
     out.count_predicates(before);
-    if (observed) notify(beam, candidates, *observed, sink, in_split);
-    report_progress(sink.ended, !passes);
+    if (observed) notify(beam, candidates, *observed, sink, in_split, was_split);
+    report_progress(sink.ended, false);
     std::vector<BeamResult> children = trace_children(sink.children);
     out.append(children);
-    return out;
+  }
+
+  // Whether a beam standing for finer ones (Beam::finer) may land them on its
+  // split: it meets only triangles nothing hides any of (whole fragments),
+  // nothing of it escapes, each finer true ray lands on one of those
+  // triangles, and within the tolerance (of the size of its own true rays'
+  // landing there) of where its own rays would put it. Each finer beam then
+  // lands on those triangles as the split found them (land_finer).
+  bool lands_unhindered(const Beam& beam, const SplitResult& split) const {
+    if (split.fragments.empty() || !split.escaped.empty()) return false;
+    const ConvexPolygon frame = beam.ray_base();
+    std::vector<const Beam*> finer;
+    std::size_t rays = 0, landed = 0;
+    for (const Beam& f : *beam.finer) rays += f.corners.size();
+    std::vector<bool> done(rays, false);
+    std::vector<int> planes;
+    for (const Fragment& frag : split.fragments) {
+      if (!frag.whole) return false;
+      if (std::find(planes.begin(), planes.end(), frag.triangle) != planes.end()) continue;
+      planes.push_back(frag.triangle);
+      const Triangle& tri = scene_.triangles[frag.triangle];
+      const Vec3 n = tri.normal();
+      const std::optional<ConvexPolygon> truth = ray_hits(frame, beam.rays, tri.v[0], n);
+      if (!truth) return false;
+      double size = 0.0;
+      for (std::size_t k = 0; k < truth->v.size(); ++k)
+        size = std::max(size, glm::length(truth->v[k] - truth->v[(k + 1) % truth->v.size()]));
+      ConvexPolygon on{{tri.v[0], tri.v[1], tri.v[2]}};
+      orient_positive(on, beam.apex);
+      std::size_t i = 0;
+      for (const Beam& f : *beam.finer) {
+        const ConvexPolygon from = f.ray_base();
+        const std::optional<ConvexPolygon> hits = ray_hits(from, f.rays, tri.v[0], n);
+        for (std::size_t k = 0; k < from.v.size(); ++k, ++i) {
+          if (done[i] || !hits) continue;
+          bool inside = true;
+          for (std::size_t e = 0; e < 3 && inside; ++e)
+            inside = PointPlane{beam.apex, on.v[e], on.v[(e + 1) % 3]}.side(hits->v[k]) != Sign::Negative;
+          if (!inside) continue;
+          if (!(glm::length(hits->v[k] - interpolate(frame, truth->v, from.v[k])) <= options_.tolerance * size))
+            return false;
+          done[i] = true;
+          ++landed;
+        }
+      }
+    }
+    return landed == rays;
+  }
+
+  // The split of `part`, a finer beam of one whose split `whole` it lands on
+  // (see lands_unhindered): on each triangle met, the part of it in its cone;
+  // nothing where those parts do not add up to its measure within the
+  // tolerance (its cone reaches past them, or they overlap as seen from its
+  // apex): it is then split itself.
+  std::optional<SplitResult> split_within(const Beam& part, const SplitResult& whole) const {
+    SplitResult split;
+    double total = 0.0;
+    std::vector<int> planes;
+    for (const Fragment& frag : whole.fragments) {
+      if (std::find(planes.begin(), planes.end(), frag.triangle) != planes.end()) continue;
+      planes.push_back(frag.triangle);
+      const Triangle& tri = scene_.triangles[frag.triangle];
+      std::optional<ConvexPolygon> cut = ray_hits(part.base(), part.apex, part.converging, tri.v[0], tri.normal());
+      if (!cut) continue;
+      orient_positive(*cut, part.apex);
+      ConvexPolygon on{{tri.v[0], tri.v[1], tri.v[2]}};
+      orient_positive(on, part.apex);
+      for (std::size_t k = 0; k < 3 && !cut->empty(); ++k)
+        *cut = clip(*cut, PointPlane{part.apex, on.v[k], on.v[(k + 1) % 3]});
+      normalise_against(*cut, part.apex);
+      if (cut->empty()) continue;
+      total += measure(part, *cut);
+      split.fragments.push_back(Fragment{frag.triangle, std::move(*cut), frag.front, true});
+    }
+    const double m = measure(part, part.base());
+    if (split.fragments.empty() || !(std::abs(total - m) <= options_.tolerance * m)) return std::nullopt;
+    return split;
+  }
+
+  // The finer beams of `beam` landed on its split `whole` (see
+  // lands_unhindered): each booked with its own parts of it, found without a
+  // split of its own; those standing for finer ones in turn land theirs on
+  // it too where that holds.
+  std::vector<BeamResult> land_finer(const Beam& beam, const std::vector<int>& candidates, const SplitResult& whole) {
+    std::vector<Beam> parts = named_finer(beam);
+    std::vector<BeamResult> results(parts.size());
+    for (std::size_t i = 0; i < parts.size(); ++i) {
+      const Beam& part = parts[i];
+      BeamResult& out = results[i];
+      ++out.stats.refracted;
+      if (part.converging) ++out.stats.converging;
+      std::optional<SplitResult> split = split_within(part, whole);
+      std::vector<BeamResult> finer;
+      if (!split) out.append(trace(part));
+      else if (part.finer && lands_unhindered(part, *split)) finer = land_finer(part, candidates, *split);
+      else if (part.finer) finer = trace_finer(part);
+      else {
+        ++out.stats.landed_unsplit;
+        book(part, candidates, *split, 0.0, false, predicate_stats(), PredicateStats{}, out);
+      }
+      out.append(finer);
+    }
+    return results;
   }
 
   // A beam left with less than one beam of the budget (see
@@ -380,6 +504,29 @@ class LightPass {
     tbb::parallel_for(std::size_t(0), quarters.size(),
                       [&](std::size_t i) { parts[i] = trace(quarters[i], quarter_candidates[i]); });
     return parts;
+  }
+
+  // The finer beams a beam stands for, named for it, sharing what is left of
+  // its budget.
+  std::vector<Beam> named_finer(const Beam& beam) const {
+    std::vector<Beam> parts = *beam.finer;
+    for (std::size_t i = 0; i < parts.size(); ++i) {
+      parts[i].id = beam.id + ".p" + std::to_string(i);
+      parts[i].parent = beam.parent;
+    }
+    share_budget(beam, 1.0, parts);
+    return parts;
+  }
+
+  // Those traced instead of it.
+  std::vector<BeamResult> trace_finer(const Beam& beam) {
+    const std::vector<Beam> parts = named_finer(beam);
+    std::vector<BeamResult> results = trace_children(parts);
+    for (std::size_t i = 0; i < parts.size(); ++i) {
+      ++results[i].stats.refracted;
+      if (parts[i].converging) ++results[i].stats.converging;
+    }
+    return results;
   }
 
   std::vector<BeamResult> trace_children(const std::vector<Beam>& children) {
@@ -582,6 +729,7 @@ class LightPass {
     clean_section(section, beam.apex);
     if (section.empty()) return sink.cull(flux);
     Beam child = beam;
+    child.finer.reset();
     child.kind = BeamKind::PastFocus;
     child.converging = false;
     child.near.reset();
@@ -664,8 +812,8 @@ class LightPass {
 
   // Shows the split to the options' observer: what it booked and spawned.
   void notify(const Beam& beam, const std::vector<int>& candidates, const SplitResult& split, const SplitSink& sink,
-              const PredicateStats& in_split) const {
-    options_.on_split({beam, candidates, split, sink.out.ledger, sink.children, in_split});
+              const PredicateStats& in_split, bool was_split) const {
+    options_.on_split({beam, candidates, split, sink.out.ledger, sink.children, in_split, was_split});
   }
 
   void report_progress(double ended, bool split) {
@@ -1139,7 +1287,15 @@ class LightPass {
     // A thin sheet passes the light straight on: the parent's apex, and sense.
     FittedApex fit{beam.apex, beam.converging, 0.0};
     if (!glass.thin() && dirs.size() == piece.v.size()) fit = fit_rays(hit, piece.v, dirs);
-    if ((fit.error > options_.tolerance || r_max - r_min > options_.tolerance) && split_on()) return;
+    // Where a smooth piece is cut for its fit alone, its pieces may land on
+    // what one beam through it finds (see refract_whole_or_cut).
+    const bool fresnel_varies = r_max - r_min > options_.tolerance;
+    if (fresnel_varies && split_on()) return;
+    if (fit.error > options_.tolerance &&
+        (hit.smooth() && options_.land_finer
+             ? refract_whole_or_cut(hit, piece, flux, whole, depth, fit, sink, corners, reflected)
+                      : split_on()))
+      return;
     if (!std::isfinite(fit.apex.p.x + fit.apex.p.y + fit.apex.p.z) || any_tir) {
       const std::optional<Vec3> t = glass.transmitted(dc);
       fit = {fallback_apex(beam, c, t ? *t : dc), false, 0.0};
@@ -1156,6 +1312,70 @@ class LightPass {
     if (!glass.thin() || !beam.rays.empty())
       ray_at = [&](const Vec3& q) { return corner_ray(hit, q, corners).transmitted; };
     fresnel_split(hit, piece, r, adjoint, fit.apex, fit.converging, flux, whole, ray_at, sink, reflected);
+  }
+
+  // A smooth glass piece whose refracted rays miss their fitted apex `fit` by
+  // more than the tolerance, cut for it (unless at the cap: false): its
+  // pieces are refracted as usual, but what they would send on is held, and
+  // sent on as one beam through the whole piece, from `fit`, that stands for
+  // them (Beam::finer) and carries exactly their light. Its landing decides
+  // whether they are traced instead (lands_evenly). Where a piece is not one
+  // refracted beam (culled, totally reflected, a degenerate section), they are
+  // sent on themselves, as a cut would.
+  bool refract_whole_or_cut(const FragmentHit& hit, const ConvexPolygon& piece, const Spectrum& flux, double whole,
+                            int depth, const FittedApex& fit, SplitSink& sink, CornerRays& corners,
+                            Spectrum* reflected) {
+    if (depth >= options_.max_fragment_subdivision) return false;
+    const std::vector<ConvexPolygon> subs = subdivide(piece);
+    if (subs.empty()) return false;
+    const std::vector<double> shares = measure_shares(hit.beam, subs);
+    BeamResult held;
+    SplitSink pieces{held};
+    Spectrum sum(0.0);
+    Spectrum* gathered = reflected ? reflected : &sum;
+    for (std::size_t k = 0; k < subs.size(); ++k)
+      refract(hit, subs[k], flux * shares[k], whole * shares[k], depth + 1, pieces, corners, gathered);
+    if (gathered == &sum) reflect(hit, piece, Spectrum(1.0), sum, whole, options_.max_fragment_subdivision, sink);
+    // What the pieces booked stands; only what they spawn is held.
+    sink.out.ledger += held.ledger;
+    sink.ended += pieces.ended;
+    std::optional<Beam> stand_in;
+    bool one_each = !pieces.children.empty();
+    for (const Beam& c : pieces.children) one_each &= c.kind == BeamKind::Refracted;
+    if (one_each) stand_in = stand_in_for(hit, piece, fit, pieces.children, corners, held.stats.inside_out);
+    if (!stand_in) {
+      sink.out.stats += held.stats;
+      for (Beam& c : pieces.children) sink.children.push_back(std::move(c));
+      return true;
+    }
+    held.stats.refracted = held.stats.converging = 0;
+    sink.out.stats += held.stats;
+    stand_in->finer = std::make_shared<const std::vector<Beam>>(std::move(pieces.children));
+    sink.spawned(*stand_in);
+    sink.children.push_back(std::move(*stand_in));
+    return true;
+  }
+
+  // The beam through `piece` from `fit` that carries the light of `parts`,
+  // the beams its pieces spawned: their flux, their share, their adjoints'
+  // mean by flux; nothing when its section is degenerate.
+  std::optional<Beam> stand_in_for(const FragmentHit& hit, const ConvexPolygon& piece, const FittedApex& fit,
+                                   const std::vector<Beam>& parts, CornerRays& corners,
+                                   std::uint64_t& inside_out) const {
+    Spectrum carried(0.0), unadjusted(0.0);
+    double whole = 0.0;
+    for (const Beam& p : parts) {
+      const Spectrum f = p.intensity * measure(p, p.base());
+      carried += f;
+      unadjusted += f * (hit.beam.adjoint / p.adjoint);
+      whole += p.share;
+    }
+    const RayAt ray_at = [&](const Vec3& q) { return corner_ray(hit, q, corners).transmitted; };
+    std::optional<Beam> beam = make_child(hit, BeamKind::Refracted, fit.apex, fit.converging, piece, std::nullopt,
+                                          carried, whole, ray_at, inside_out);
+    if (!beam || beam->rays.size() != beam->corners.size()) return std::nullopt;
+    if (magnitude(unadjusted) > 0.0) beam->adjoint *= magnitude(carried) / magnitude(unadjusted);
+    return beam;
   }
 
   // What light arriving at q, a corner of a glass piece, does there (see
@@ -1446,6 +1666,7 @@ TraceStats& TraceStats::operator+=(const TraceStats& o) {
   inside_out += o.inside_out;
   converging += o.converging;
   past_focus += o.past_focus;
+  landed_unsplit += o.landed_unsplit;
   max_generation = std::max(max_generation, o.max_generation);
   max_partition_error = std::max(max_partition_error, o.max_partition_error);
   predicate_calls += o.predicate_calls;

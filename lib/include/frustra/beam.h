@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -61,6 +62,12 @@ struct FRUSTRA_API Beam {
   // ball) spreads it far from how it came. None: uniform in the apex's
   // measure, as every beam from a true apex is.
   std::optional<ArrivedLight> arrived;
+  // The beams this one stands for, where a smooth surface's piece was cut for
+  // its rays' fit (see LightPass::refract): the pieces, each with the true rays
+  // at its own corners, carrying this beam's light between them. It is traced
+  // whole, and they instead where it lands unevenly (LightPass::lands_evenly).
+  // Shared, since a beam is copied as a parent (into bands, say) unchanged.
+  std::shared_ptr<const std::vector<Beam>> finer;
   // The surface the beam left (a mirror's plane), oriented so that the beam
   // travels into its positive side: only geometry strictly beyond it can be hit.
   // None for primary beams, whose apex is the light itself.

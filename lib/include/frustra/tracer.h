@@ -41,6 +41,11 @@ struct FRUSTRA_API TraceOptions {
   // is cut, while the absolute misfit does.
   double tolerance = 1e-3;
   int max_fragment_subdivision = 1;
+  // A smooth glass piece cut for its rays' fit is sent on as one beam that
+  // stands for its pieces (Beam::finer); where that beam lands wholly on
+  // surfaces nothing hides, the pieces land on its split without splits of
+  // their own (the same light, fewer beams). False: they are split themselves.
+  bool land_finer = true;
   // The wavelength bands a beam is split into where it meets dispersive glass.
   Bands bands = Bands::rgb();
   // A beam with more candidate triangles than this is quartered (up to
@@ -89,6 +94,11 @@ struct FRUSTRA_API SplitEvent {
   const LedgerEntry& booked;
   std::span<const Beam> children;   // the reflected and refracted beams it spawned
   PredicateStats predicates;        // the predicate calls of the split, and its exact fallbacks
+  // Whether `split` was found by splitting the beam against its candidates
+  // (what TraceStats::beams counts): not for light passing its focus unhindered,
+  // nor for finer beams landed on the split of the beam that stood for them
+  // (Beam::finer; that beam's split is shown too, booking nothing itself).
+  bool was_split = true;
 };
 
 // The most the adjoints of shading normals (shading_adjoint) may multiply, or
@@ -124,6 +134,9 @@ struct FRUSTRA_API TraceStats {
   std::uint64_t inside_out = 0;
   std::uint64_t converging = 0;  // of the children, those focused to a real point (smooth surfaces)
   std::uint64_t past_focus = 0;  // beams of light going on past such a focus
+  // Finer beams landed on the split of the beam that stood for them, without
+  // one of their own (see Beam::finer): booked, not split.
+  std::uint64_t landed_unsplit = 0;
   int max_generation = 0;                // deepest beam traced
   // Largest |parts / beam - 1| corrected in a split, relative to the beam's
   // measure or for a needle its width squared (see measure_scale).
