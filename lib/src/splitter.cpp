@@ -32,7 +32,7 @@ SplitResult split_beam(std::span<const Triangle> triangles, std::span<const int>
   SplitResult result;
   result.candidates = candidates.size();
   result.escaped = std::move(parts.escaped);
-  for (auto& f : parts.fragments) result.fragments.push_back({f.triangle, std::move(f.polygon), f.front, f.whole});
+  for (auto& f : parts.fragments) result.fragments.push_back({f.triangle, std::move(f.polygon), f.front, f.whole, f.unhidden});
   return result;
 }
 

@@ -36,7 +36,8 @@ struct Parts {
     int triangle;
     typename G::Polygon polygon;
     bool front;
-    bool whole;  // see Fragment::whole
+    bool whole;     // see Fragment::whole
+    bool unhidden;  // see Fragment::unhidden
   };
   std::vector<Piece> fragments;
   std::vector<typename G::Polygon> escaped;
@@ -319,7 +320,8 @@ Parts<G> split(std::span<const Triangle> triangles, std::span<const int> candida
     }
     const bool front = b.light_side == Sign::Positive;
     const bool whole = !hidden_in_part && !b.cut_by_near;
-    for (Polygon& piece : pieces) result.fragments.push_back({b.index, std::move(piece), front, whole});
+    for (Polygon& piece : pieces)
+      result.fragments.push_back({b.index, std::move(piece), front, whole, !hidden_in_part});
   }
   return result;
 }

@@ -21,7 +21,7 @@ SplitResult split_beam_exact(std::span<const Triangle> triangles, std::span<cons
   for (const auto& f : parts.fragments) {
     ConvexPolygon poly = G::rounded(f.polygon);
     normalise_against(poly, beam.apex);
-    if (!poly.empty()) result.fragments.push_back({f.triangle, std::move(poly), f.front, f.whole});
+    if (!poly.empty()) result.fragments.push_back({f.triangle, std::move(poly), f.front, f.whole, f.unhidden});
   }
   for (const auto& e : parts.escaped) {
     ConvexPolygon poly = G::rounded(e);

@@ -386,7 +386,7 @@ class LightPass {
     std::vector<bool> done(rays, false);
     std::vector<int> planes;
     for (const Fragment& frag : split.fragments) {
-      if (!frag.whole) return false;
+      if (!frag.unhidden) return false;
       if (std::find(planes.begin(), planes.end(), frag.triangle) != planes.end()) continue;
       planes.push_back(frag.triangle);
       const Triangle& tri = scene_.triangles[frag.triangle];
@@ -438,10 +438,11 @@ class LightPass {
       orient_positive(on, part.apex);
       for (std::size_t k = 0; k < 3 && !cut->empty(); ++k)
         *cut = clip(*cut, PointPlane{part.apex, on.v[k], on.v[(k + 1) % 3]});
+      if (part.near && !cut->empty()) *cut = clip(*cut, *part.near);
       normalise_against(*cut, part.apex);
       if (cut->empty()) continue;
       total += measure(part, *cut);
-      split.fragments.push_back(Fragment{frag.triangle, std::move(*cut), frag.front, true});
+      split.fragments.push_back(Fragment{frag.triangle, std::move(*cut), frag.front, frag.whole, true});
     }
     const double m = measure(part, part.base());
     if (split.fragments.empty() || !(std::abs(total - m) <= options_.tolerance * m)) return std::nullopt;

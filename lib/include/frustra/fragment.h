@@ -20,6 +20,9 @@ struct FRUSTRA_API Fragment {
   // any of it (or may have: conservative), and no near plane cut it. Such a
   // fragment's edges are the triangle's and the beam's sides only.
   bool whole = false;
+  // Nothing in front took any of it (or may have): a whole fragment, or one
+  // cut only by the near plane.
+  bool unhidden = false;
 };
 
 // A beam's exact partition: its fragments, mutually non-overlapping, and the
