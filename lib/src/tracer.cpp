@@ -372,15 +372,15 @@ class LightPass {
   }
 
   // Whether a beam standing for finer ones (Beam::finer) may land them on its
-  // split: it meets only triangles nothing hides any of (whole fragments),
+  // split: it meets only triangles nothing hides any of (Fragment::unhidden),
   // nothing of it escapes, each finer true ray lands on one of those
   // triangles, and within the tolerance (of the size of its own true rays'
   // landing there) of where its own rays would put it. Each finer beam then
-  // lands on those triangles as the split found them (land_finer).
+  // lands on those triangles as the split found them (land_finer). Either
+  // answer books the light exactly: this only chooses the cheaper way.
   bool lands_unhindered(const Beam& beam, const SplitResult& split) const {
     if (split.fragments.empty() || !split.escaped.empty()) return false;
     const ConvexPolygon frame = beam.ray_base();
-    std::vector<const Beam*> finer;
     std::size_t rays = 0, landed = 0;
     for (const Beam& f : *beam.finer) rays += f.corners.size();
     std::vector<bool> done(rays, false);
@@ -419,10 +419,10 @@ class LightPass {
   }
 
   // The split of `part`, a finer beam of one whose split `whole` it lands on
-  // (see lands_unhindered): on each triangle met, the part of it in its cone;
-  // nothing where those parts do not add up to its measure within the
-  // tolerance (its cone reaches past them, or they overlap as seen from its
-  // apex): it is then split itself.
+  // (see lands_unhindered): on each triangle met, the part of it in its cone
+  // (beyond its near plane); nothing where those parts' measures do not add up
+  // to its own within the tolerance (its cone reaches past them, or they
+  // overlap as seen from its apex): it is then split itself.
   std::optional<SplitResult> split_within(const Beam& part, const SplitResult& whole) const {
     SplitResult split;
     double total = 0.0;
@@ -1319,10 +1319,10 @@ class LightPass {
   // more than the tolerance, cut for it (unless at the cap: false): its
   // pieces are refracted as usual, but what they would send on is held, and
   // sent on as one beam through the whole piece, from `fit`, that stands for
-  // them (Beam::finer) and carries exactly their light. Its landing decides
-  // whether they are traced instead (lands_evenly). Where a piece is not one
-  // refracted beam (culled, totally reflected, a degenerate section), they are
-  // sent on themselves, as a cut would.
+  // them (Beam::finer) and carries exactly their light. Its split decides
+  // whether they land on it or are split themselves (lands_unhindered). Where
+  // a piece sends on anything but a refracted beam (totally reflected), or
+  // nothing at all, they are sent on themselves, as a cut would.
   bool refract_whole_or_cut(const FragmentHit& hit, const ConvexPolygon& piece, const Spectrum& flux, double whole,
                             int depth, const FittedApex& fit, SplitSink& sink, CornerRays& corners,
                             Spectrum* reflected) {

@@ -64,8 +64,9 @@ struct FRUSTRA_API Beam {
   std::optional<ArrivedLight> arrived;
   // The beams this one stands for, where a smooth surface's piece was cut for
   // its rays' fit (see LightPass::refract): the pieces, each with the true rays
-  // at its own corners, carrying this beam's light between them. It is traced
-  // whole, and they instead where it lands unevenly (LightPass::lands_evenly).
+  // at its own corners, carrying this beam's light between them. It is split,
+  // never booked: they land on its split, or are split themselves where it
+  // cannot land them (LightPass::lands_unhindered).
   // Shared, since a beam is copied as a parent (into bands, say) unchanged.
   std::shared_ptr<const std::vector<Beam>> finer;
   // The surface the beam left (a mirror's plane), oriented so that the beam

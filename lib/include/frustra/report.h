@@ -4,7 +4,8 @@
 //   "kernel": "double" | "filtered" | "exact",
 //   "predicates": {"calls", "filter_failures", "exact_zeros"},
 //   "beams": {"split", "quartered", "reflected", "refracted", "culled",
-//             "truncated", "over_budget", "fragments", "max_generation",
+//             "truncated", "over_budget", "inside_out", "converging",
+//             "past_focus", "landed_unsplit", "fragments", "max_generation",
 //             "max_partition_correction", "seconds"}
 // ("over_budget": of the truncated, those the beam budget left untraced).
 // filter_failures counts the predicate calls the floating-point filter could
