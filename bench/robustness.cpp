@@ -79,6 +79,10 @@ Outcome trace_and_check(const Subject& subject, Kernel kernel, int max_depth, bo
   options.kernel = kernel;
   double checking = 0.0;
   options.on_split = [&](const SplitEvent& event) {
+    // Finer beams landed on another's split (SplitEvent::was_split) are not
+    // split: booked on that split's triangles in their cones, within the
+    // tolerance of a partition.
+    if (!event.was_split && !event.candidates.empty()) return;
     const Beam& beam = event.beam;
     const SplitResult& split = event.split;
     const auto start = std::chrono::steady_clock::now();

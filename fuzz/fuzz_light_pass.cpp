@@ -30,8 +30,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   options.max_depth = 4;
   options.min_flux = 1e-4;
   options.kernel = (data[0] / std::size(kAllDegenerateKinds)) % 4 == 0 ? Kernel::Exact : Kernel::Filtered;
+  // Splits partition their beams; finer beams landed on another's split
+  // (SplitEvent::was_split) are booked on its parts in their cones, not split.
   options.on_split = [](const SplitEvent& event) {
-    if (!(partition_error(event.split, event.beam) <= 1e-6)) std::abort();
+    const bool landed = !event.was_split && !event.candidates.empty();
+    if (!landed && !(partition_error(event.split, event.beam) <= 1e-6)) std::abort();
   };
   const LightTransport t = trace_lights(scene, options);
   const LedgerEntry e = t.ledger.total();

@@ -309,6 +309,8 @@ Audit audit(const Scene& scene, Kernel kernel, int max_depth) {
   options.max_depth = max_depth;
   int refereed = 0;
   options.on_split = [&](const SplitEvent& event) {
+    // Finer beams landed on another's split are not split (SplitEvent::was_split).
+    if (!event.was_split && !event.candidates.empty()) return;
     const Beam& beam = event.beam;
     const SplitResult& split = event.split;
     const std::span<const int> candidates = event.candidates;
