@@ -76,6 +76,16 @@ struct BeamResult {
   }
 };
 
+// The part of `poly` (on the plane of `tri`) inside the cone from `apex`
+// through the triangle: `poly` clipped by the planes through the apex and its
+// edges.
+ConvexPolygon within_triangle(ConvexPolygon poly, const Triangle& tri, const Apex& apex) {
+  ConvexPolygon on{{tri.v[0], tri.v[1], tri.v[2]}};
+  orient_positive(on, apex);
+  for (std::size_t k = 0; k < 3 && !poly.empty(); ++k) poly = clip(poly, PointPlane{apex, on.v[k], on.v[(k + 1) % 3]});
+  return poly;
+}
+
 // The children of a beam with too many candidates: its section subdivided
 // (see polygon.h). They keep the beam's generation and parent: quartering is how
 // the split bounds its work, not a new generation of light. Neighbouring beams cut a shared side
@@ -248,10 +258,11 @@ struct SplitSink {
   void truncate(const Spectrum& f) { out.ledger.truncated += f, ++out.stats.truncated, ended += sum(f); }
   // Light a shading normal's adjoint added (or, negative, took): more to end.
   void gain(const Spectrum& f) { out.ledger.shading_gain += f, ended -= sum(f); }
-  void spawned(const Beam& child) {
-    ++(child.kind == BeamKind::Reflected ? out.stats.reflected : out.stats.refracted);
-    if (child.converging) ++out.stats.converging;
-    out.stats.max_generation = std::max(out.stats.max_generation, child.generation);
+  void spawned(const Beam& child) { count_spawned(child, out.stats); }
+  static void count_spawned(const Beam& child, TraceStats& stats) {
+    ++(child.kind == BeamKind::Reflected ? stats.reflected : stats.refracted);
+    if (child.converging) ++stats.converging;
+    stats.max_generation = std::max(stats.max_generation, child.generation);
   }
 };
 
@@ -434,10 +445,7 @@ class LightPass {
       std::optional<ConvexPolygon> cut = ray_hits(part.base(), part.apex, part.converging, tri.v[0], tri.normal());
       if (!cut) continue;
       orient_positive(*cut, part.apex);
-      ConvexPolygon on{{tri.v[0], tri.v[1], tri.v[2]}};
-      orient_positive(on, part.apex);
-      for (std::size_t k = 0; k < 3 && !cut->empty(); ++k)
-        *cut = clip(*cut, PointPlane{part.apex, on.v[k], on.v[(k + 1) % 3]});
+      *cut = within_triangle(std::move(*cut), tri, part.apex);
       if (part.near && !cut->empty()) *cut = clip(*cut, *part.near);
       normalise_against(*cut, part.apex);
       if (cut->empty()) continue;
@@ -459,8 +467,7 @@ class LightPass {
     for (std::size_t i = 0; i < parts.size(); ++i) {
       const Beam& part = parts[i];
       BeamResult& out = results[i];
-      ++out.stats.refracted;
-      if (part.converging) ++out.stats.converging;
+      SplitSink::count_spawned(part, out.stats);
       std::optional<SplitResult> split = split_within(part, whole);
       std::vector<BeamResult> finer;
       if (!split) out.append(trace(part));
@@ -523,10 +530,7 @@ class LightPass {
   std::vector<BeamResult> trace_finer(const Beam& beam) {
     const std::vector<Beam> parts = named_finer(beam);
     std::vector<BeamResult> results = trace_children(parts);
-    for (std::size_t i = 0; i < parts.size(); ++i) {
-      ++results[i].stats.refracted;
-      if (parts[i].converging) ++results[i].stats.converging;
-    }
+    for (std::size_t i = 0; i < parts.size(); ++i) SplitSink::count_spawned(parts[i], results[i].stats);
     return results;
   }
 
@@ -911,10 +915,7 @@ class LightPass {
       // (judged on the map, not on the image's first corner: a vertex of the
       // fragment's on an edge of it may map a rounding step off that edge).
       if (map_winding < 0.0) std::reverse(recut.v.begin(), recut.v.end());
-      ConvexPolygon on{{tri.v[0], tri.v[1], tri.v[2]}};
-      orient_positive(on, beam.apex);
-      for (std::size_t k = 0; k < 3 && !recut.empty(); ++k)
-        recut = clip(recut, PointPlane{beam.apex, on.v[k], on.v[(k + 1) % 3]});
+      recut = within_triangle(std::move(recut), tri, beam.apex);
     } else {
       recut = ConvexPolygon{{tri.v[0], tri.v[1], tri.v[2]}};
       orient_positive(recut, beam.apex);
